@@ -1,0 +1,5 @@
+import sys
+
+from sdx.cli import main
+
+sys.exit(main())

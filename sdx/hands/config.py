@@ -1,0 +1,308 @@
+"""hand.yaml: the grasping facts a URDF cannot say, parsed and validated (docs/hand-yaml.md).
+
+`load_hand_config(path)` reads the hand.yaml and its URDF and checks every name it mentions
+against the URDF, so that a `HandConfig` is always consistent. Every problem is a `ConfigError`
+naming the file and the key.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from sdx.errors import ConfigError
+from sdx.hands.urdf import UrdfModel, read_urdf
+
+FORMAT_VERSION = 1
+HUMAN_FINGERS = ("thumb", "index", "middle", "ring", "little")
+KEYPOINT_NAMES = (
+    "wrist",
+    "thumb_cmc", "thumb_mcp", "thumb_ip", "thumb_tip",
+    "index_mcp", "index_pip", "index_dip", "index_tip",
+    "middle_mcp", "middle_pip", "middle_dip", "middle_tip",
+    "ring_mcp", "ring_pip", "ring_dip", "ring_tip",
+    "little_mcp", "little_pip", "little_dip", "little_tip",
+)
+"""The 21 human-hand keypoints in MANO / OpenPose order."""
+
+TOP_KEYS = {
+    "format_version", "name", "side", "urdf", "palm_link", "approach", "fingers_axis",
+    "description", "coupling", "presets", "fingers", "fingertips", "contacts", "keypoints",
+    "friction", "mass", "mount", "templates",
+}
+REQUIRED_KEYS = ("format_version", "name", "urdf", "palm_link", "approach", "fingers_axis",
+                 "presets", "fingers", "fingertips", "contacts")
+
+
+@dataclass(frozen=True)
+class Coupling:
+    """q_joint = Σ ratio[a] · z_a + offset, for one dependent joint."""
+
+    ratio: dict[str, float]
+    offset: float
+
+
+@dataclass(frozen=True)
+class ContactPoint:
+    link: str
+    xyz: tuple[float, float, float]
+    """Position in the link frame, m."""
+    normal: tuple[float, float, float]
+    """Outward unit normal in the link frame."""
+
+
+@dataclass(frozen=True)
+class AutoContacts:
+    per_link: int
+    """Points generated per link."""
+    links: tuple[str, ...]
+    palmar: dict[str, tuple[float, float, float]]
+    """Per-link palmar direction overrides, in the link frame."""
+
+
+@dataclass(frozen=True)
+class HandConfig:
+    """A validated hand.yaml together with its URDF."""
+
+    path: Path
+    """The hand.yaml file."""
+    name: str
+    side: str
+    """"right" or "left"."""
+    urdf: UrdfModel
+    palm_link: str
+    approach: np.ndarray
+    """(3,) unit vector in the palm frame: the direction the palm faces an object."""
+    fingers_axis: np.ndarray
+    """(3,) unit vector in the palm frame: the direction the fingers extend."""
+    description: str
+    coupling: dict[str, Coupling]
+    presets: dict[str, dict[str, float]]
+    """Preset name -> actuated joint values (rad); at least "open" and "closed"."""
+    fingers: dict[str, tuple[str, ...]]
+    """Human finger name -> this hand's links for that finger, proximal to distal."""
+    fingertips: tuple[str, ...]
+    contact_points: tuple[ContactPoint, ...]
+    auto_contacts: AutoContacts | None
+    keypoints: dict[str, tuple[str, tuple[float, float, float]]]
+    """Keypoint name (from KEYPOINT_NAMES) -> (link, xyz in the link frame)."""
+    friction: float
+    """Coulomb friction hint for simulation."""
+    mass: float | None
+    """Total mass hint, kg."""
+    mount: np.ndarray | None
+    """(4, 4) palm pose in the arm's flange frame, or None."""
+    templates: dict[str, Any]
+    """Named grasp types for template-based generators (raw; validated by the generator)."""
+
+    @property
+    def urdf_path(self) -> Path:
+        return self.urdf.path
+
+    @property
+    def movable_joints(self) -> tuple[str, ...]:
+        return tuple(j.name for j in self.urdf.joints if j.movable)
+
+
+class _Reader:
+    """Small helpers that raise ConfigErrors naming the file and key."""
+
+    def __init__(self, path: Path):
+        self.path = path
+
+    def fail(self, key: str, message: str) -> ConfigError:
+        return ConfigError(f"{self.path}: `{key}` {message}")
+
+    def mapping(self, value: Any, key: str, allowed: set[str] | None = None) -> dict:
+        if value is None:
+            return {}
+        if not isinstance(value, dict):
+            raise self.fail(key, f"must be a mapping, got {type(value).__name__}.")
+        if allowed is not None:
+            unknown = sorted(set(value) - allowed)
+            if unknown:
+                raise self.fail(key, f"has unknown key {unknown[0]!r}; allowed keys: {', '.join(sorted(allowed))}.")
+        return value
+
+    def number(self, value: Any, key: str) -> float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise self.fail(key, f"must be a finite number, got {value!r}.")
+        return float(value)
+
+    def vector(self, value: Any, key: str, unit: bool = False) -> np.ndarray:
+        if not isinstance(value, (list, tuple)) or len(value) != 3:
+            raise self.fail(key, f"must be a list of 3 numbers, got {value!r}.")
+        vec = np.array([self.number(v, key) for v in value])
+        if unit and abs(np.linalg.norm(vec) - 1.0) > 1e-3:
+            raise self.fail(key, f"must be a unit vector; {list(value)} has length {np.linalg.norm(vec):.4f}.")
+        return vec
+
+    def link(self, value: Any, key: str, urdf: UrdfModel) -> str:
+        if value not in urdf.links:
+            raise self.fail(key, f"names link {value!r}, which is not in {urdf.path.name}.")
+        return value
+
+    def joint(self, value: Any, key: str, names: tuple[str, ...]) -> str:
+        if value not in names:
+            raise self.fail(key, f"names joint {value!r}, which is not a movable joint of the URDF "
+                                 f"({', '.join(names)}).")
+        return value
+
+
+def _rpy_matrix(xyz: np.ndarray, rpy: np.ndarray) -> np.ndarray:
+    r, p, y = rpy
+    rx = np.array([[1, 0, 0], [0, math.cos(r), -math.sin(r)], [0, math.sin(r), math.cos(r)]])
+    ry = np.array([[math.cos(p), 0, math.sin(p)], [0, 1, 0], [-math.sin(p), 0, math.cos(p)]])
+    rz = np.array([[math.cos(y), -math.sin(y), 0], [math.sin(y), math.cos(y), 0], [0, 0, 1]])
+    pose = np.eye(4)
+    pose[:3, :3] = rz @ ry @ rx
+    pose[:3, 3] = xyz
+    return pose
+
+
+def load_hand_config(path: str | Path) -> HandConfig:
+    """Read and validate a hand.yaml and the URDF it names."""
+    path = Path(path).expanduser().resolve()
+    if not path.is_file():
+        raise ConfigError(f"hand file {path} does not exist; give the path of a hand.yaml.")
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as error:
+        raise ConfigError(f"{path} is not valid YAML ({error}); fix the syntax.") from error
+    r = _Reader(path)
+    raw = r.mapping(raw, "(top level)", TOP_KEYS)
+    for key in REQUIRED_KEYS:
+        if key not in raw:
+            raise r.fail(key, "is required; see docs/hand-yaml.md.")
+    if raw["format_version"] != FORMAT_VERSION:
+        raise r.fail("format_version", f"is {raw['format_version']!r}; this sdx reads version {FORMAT_VERSION}.")
+    name = raw["name"]
+    if not isinstance(name, str) or not re.fullmatch(r"[a-z0-9_]+", name):
+        raise r.fail("name", f"must be lowercase letters, digits and underscores, got {name!r}.")
+    side = raw.get("side", "right")
+    if side not in ("right", "left"):
+        raise r.fail("side", f"must be 'right' or 'left', got {side!r}.")
+    if not isinstance(raw["urdf"], str):
+        raise r.fail("urdf", "must be a path relative to the hand.yaml.")
+    urdf = read_urdf((path.parent / raw["urdf"]).resolve())
+    joints = tuple(j.name for j in urdf.joints if j.movable)
+
+    palm_link = r.link(raw["palm_link"], "palm_link", urdf)
+    approach = r.vector(raw["approach"], "approach", unit=True)
+    fingers_axis = r.vector(raw["fingers_axis"], "fingers_axis", unit=True)
+
+    coupling: dict[str, Coupling] = {}
+    for joint, rule in r.mapping(raw.get("coupling"), "coupling").items():
+        key = f"coupling.{joint}"
+        r.joint(joint, key, joints)
+        rule = r.mapping(rule, key, {"ratio", "offset"})
+        ratio = {}
+        for source, k in r.mapping(rule.get("ratio"), f"{key}.ratio").items():
+            r.joint(source, f"{key}.ratio", joints)
+            ratio[source] = r.number(k, f"{key}.ratio.{source}")
+        if not ratio:
+            raise r.fail(f"{key}.ratio", "must name at least one actuated joint.")
+        coupling[joint] = Coupling(ratio, r.number(rule.get("offset", 0.0), f"{key}.offset"))
+    for joint, rule in coupling.items():
+        for source in rule.ratio:
+            if source in coupling:
+                raise r.fail(f"coupling.{joint}.ratio", f"names {source!r}, which is itself coupled; "
+                                                        "couple to actuated joints only.")
+    actuated = [j for j in joints if j not in coupling]
+
+    presets: dict[str, dict[str, float]] = {}
+    for preset, values in r.mapping(raw["presets"], "presets").items():
+        values = r.mapping(values, f"presets.{preset}")
+        presets[preset] = {}
+        for joint, value in values.items():
+            key = f"presets.{preset}.{joint}"
+            if joint in coupling:
+                raise r.fail(key, f"sets coupled joint {joint!r}; presets list actuated joints only.")
+            r.joint(joint, key, joints)
+            value = r.number(value, key)
+            j = urdf.joint(joint)
+            if not j.lower - 1e-6 <= value <= j.upper + 1e-6:
+                raise r.fail(key, f"is {value}, outside the joint's limits [{j.lower}, {j.upper}].")
+            presets[preset][joint] = value
+    for preset in ("open", "closed"):
+        if preset not in presets:
+            raise r.fail("presets", f"must define {preset!r}.")
+    del actuated
+
+    fingers = {}
+    for finger, links in r.mapping(raw["fingers"], "fingers", set(HUMAN_FINGERS)).items():
+        if not isinstance(links, list) or not links:
+            raise r.fail(f"fingers.{finger}", "must be a non-empty list of links, proximal to distal.")
+        fingers[finger] = tuple(r.link(link, f"fingers.{finger}", urdf) for link in links)
+    if not fingers:
+        raise r.fail("fingers", "must map at least one human finger to this hand's links.")
+
+    if not isinstance(raw["fingertips"], list) or not raw["fingertips"]:
+        raise r.fail("fingertips", "must be a non-empty list of links.")
+    fingertips = tuple(r.link(link, "fingertips", urdf) for link in raw["fingertips"])
+
+    contacts = r.mapping(raw["contacts"], "contacts", {"auto", "points"})
+    points = []
+    for i, item in enumerate(contacts.get("points") or []):
+        key = f"contacts.points[{i}]"
+        item = r.mapping(item, key, {"link", "xyz", "normal"})
+        for field in ("link", "xyz", "normal"):
+            if field not in item:
+                raise r.fail(key, f"needs `{field}`.")
+        points.append(ContactPoint(r.link(item["link"], f"{key}.link", urdf),
+                                   tuple(r.vector(item["xyz"], f"{key}.xyz")),
+                                   tuple(r.vector(item["normal"], f"{key}.normal", unit=True))))
+    auto = None
+    if contacts.get("auto") is not None:
+        a = r.mapping(contacts["auto"], "contacts.auto", {"per_link", "links", "palmar"})
+        per_link = a.get("per_link", 4)
+        if isinstance(per_link, bool) or not isinstance(per_link, int) or per_link < 1:
+            raise r.fail("contacts.auto.per_link", f"must be a positive integer, got {per_link!r}.")
+        links = a.get("links")
+        if not isinstance(links, list) or not links:
+            raise r.fail("contacts.auto.links", "must be a non-empty list of links.")
+        links = tuple(r.link(link, "contacts.auto.links", urdf) for link in links)
+        for link in links:
+            if not any(p.link == link for p in urdf.primitives):
+                raise r.fail("contacts.auto.links", f"names {link!r}, which has no collision primitives to put contacts on.")
+        palmar = {r.link(link, "contacts.auto.palmar", urdf): tuple(r.vector(v, f"contacts.auto.palmar.{link}", unit=True))
+                  for link, v in r.mapping(a.get("palmar"), "contacts.auto.palmar").items()}
+        auto = AutoContacts(per_link, links, palmar)
+    if not points and auto is None:
+        raise r.fail("contacts", "must give `auto` or `points` (a hand needs candidate contacts).")
+
+    keypoints = {}
+    for kp, spec in r.mapping(raw.get("keypoints"), "keypoints", set(KEYPOINT_NAMES)).items():
+        spec = r.mapping(spec, f"keypoints.{kp}", {"link", "xyz"})
+        if "link" not in spec:
+            raise r.fail(f"keypoints.{kp}", "needs `link`.")
+        keypoints[kp] = (r.link(spec["link"], f"keypoints.{kp}.link", urdf),
+                         tuple(r.vector(spec.get("xyz", [0, 0, 0]), f"keypoints.{kp}.xyz")))
+    keypoints = {kp: keypoints[kp] for kp in KEYPOINT_NAMES if kp in keypoints}
+
+    friction = r.number(raw.get("friction", 0.8), "friction")
+    if friction <= 0:
+        raise r.fail("friction", f"must be positive, got {friction}.")
+    mass = None if raw.get("mass") is None else r.number(raw["mass"], "mass")
+    mount = None
+    if raw.get("mount") is not None:
+        m = r.mapping(raw["mount"], "mount", {"xyz", "rpy"})
+        mount = _rpy_matrix(r.vector(m.get("xyz", [0, 0, 0]), "mount.xyz"),
+                            r.vector(m.get("rpy", [0, 0, 0]), "mount.rpy"))
+    description = raw.get("description", "")
+    if not isinstance(description, str):
+        raise r.fail("description", "must be a string.")
+
+    return HandConfig(
+        path=path, name=name, side=side, urdf=urdf, palm_link=palm_link, approach=approach,
+        fingers_axis=fingers_axis, description=description, coupling=coupling, presets=presets,
+        fingers=fingers, fingertips=fingertips, contact_points=tuple(points), auto_contacts=auto,
+        keypoints=keypoints, friction=friction, mass=mass, mount=mount,
+        templates=r.mapping(raw.get("templates"), "templates"),
+    )

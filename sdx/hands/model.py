@@ -1,0 +1,382 @@
+"""The runtime hand: batched forward kinematics and geometry in torch.
+
+    >>> from sdx.hands import load_hand
+    >>> hand = load_hand("xhand")
+    >>> q = hand.joints_from_actuated(hand.preset("open")[None])      # (1, dof)
+    >>> state = hand.forward_kinematics(q)                              # palm frame
+    >>> state.contact_points.shape                                      # (1, C, 3)
+
+Poses are homogeneous (B, 4, 4) matrices. The wrist pose handed to sdx is the pose of the
+hand.yaml's `palm_link` in the world; with no wrist the palm frame is the world.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+import pytorch_kinematics as pk
+import torch
+
+from sdx.errors import ConfigError
+from sdx.hands.config import KEYPOINT_NAMES, HandConfig
+from sdx.hands.primitives import box_sdf, cylinder_sdf, primitive_sdf_numpy, sample_surface, sphere_sdf
+
+CONTACT_SAMPLE_SPACING = 0.002
+"""Spacing (m) of the dense samples that auto contacts are chosen from."""
+PALMAR_CONE_COS = 0.7
+"""Auto contacts keep samples whose normal is within ~45° of the link's palmar direction."""
+
+
+def _transform_points(poses: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
+    """poses (B, N, 4, 4) applied to points (N, 3) -> (B, N, 3)."""
+    return (poses[..., :3, :3] @ points[..., None]).squeeze(-1) + poses[..., :3, 3]
+
+
+def _rotate(poses: torch.Tensor, vectors: torch.Tensor) -> torch.Tensor:
+    return (poses[..., :3, :3] @ vectors[..., None]).squeeze(-1)
+
+
+def _farthest_point_indices(points: np.ndarray, k: int, first: int) -> list[int]:
+    chosen = [first]
+    dist = np.linalg.norm(points - points[first], axis=1)
+    while len(chosen) < min(k, len(points)):
+        nxt = int(np.argmax(dist))
+        chosen.append(nxt)
+        dist = np.minimum(dist, np.linalg.norm(points - points[nxt], axis=1))
+    return chosen
+
+
+@dataclass(frozen=True)
+class _PrimitiveGroup:
+    """All primitives of one kind, as tensors."""
+
+    kind: str
+    link_index: torch.Tensor
+    """(P,) index into Hand.links."""
+    origin: torch.Tensor
+    """(P, 4, 4) primitive pose in its link frame."""
+    size: torch.Tensor
+    """(P, 1|3|2) sizes as in CollisionPrimitive.size."""
+
+    def local_sdf(self, local: torch.Tensor) -> torch.Tensor:
+        """local (..., P, N, 3) points in each primitive's frame -> (..., P, N)."""
+        size = self.size[:, None, :]
+        if self.kind == "sphere":
+            return sphere_sdf(local, size[..., 0])
+        if self.kind == "box":
+            return box_sdf(local, size)
+        return cylinder_sdf(local, size[..., 0], size[..., 1])
+
+
+class HandState:
+    """Hand geometry at a batch of configurations, in world frame. Derived parts are computed on use."""
+
+    def __init__(self, hand: Hand, link_matrices: torch.Tensor, joints: torch.Tensor):
+        self.hand = hand
+        self.link_matrices = link_matrices
+        """(B, L, 4, 4) world poses of `hand.links`."""
+        self.joints = joints
+        """(B, dof) the joint values this state was computed from."""
+
+    @property
+    def batch_size(self) -> int:
+        return self.link_matrices.shape[0]
+
+    @functools.cached_property
+    def link_poses(self) -> dict[str, torch.Tensor]:
+        """Link name -> (B, 4, 4) world pose."""
+        return {name: self.link_matrices[:, i] for i, name in enumerate(self.hand.links)}
+
+    def _points(self, link_index: torch.Tensor, local: torch.Tensor) -> torch.Tensor:
+        return _transform_points(self.link_matrices[:, link_index], local)
+
+    @functools.cached_property
+    def contact_points(self) -> torch.Tensor:
+        """(B, C, 3) candidate contact points."""
+        h = self.hand
+        return self._points(h._contact_link, h._contact_xyz)
+
+    @functools.cached_property
+    def contact_normals(self) -> torch.Tensor:
+        """(B, C, 3) outward unit normals of the hand surface at the contact candidates."""
+        h = self.hand
+        return _rotate(self.link_matrices[:, h._contact_link], h._contact_normal)
+
+    @functools.cached_property
+    def keypoints(self) -> torch.Tensor:
+        """(B, K, 3) keypoints, in the order of `hand.keypoint_names`."""
+        h = self.hand
+        return self._points(h._keypoint_link, h._keypoint_xyz)
+
+    @functools.cached_property
+    def surface_points(self) -> torch.Tensor:
+        """(B, S, 3) even samples on the hand's collision surface."""
+        h = self.hand
+        return self._points(h._surface_link, h._surface_xyz)
+
+    @functools.cached_property
+    def surface_normals(self) -> torch.Tensor:
+        """(B, S, 3) outward unit normals at `surface_points`."""
+        h = self.hand
+        return _rotate(self.link_matrices[:, h._surface_link], h._surface_normal)
+
+    def primitive_poses(self, group: _PrimitiveGroup) -> torch.Tensor:
+        """(B, P, 4, 4) world poses of the primitives in `group`."""
+        return self.link_matrices[:, group.link_index] @ group.origin
+
+
+class Hand:
+    """A robot hand built from a validated `HandConfig`: kinematics, contacts, keypoints, geometry."""
+
+    def __init__(self, config: HandConfig, dtype: torch.dtype | None = None,
+                 device: str | torch.device = "cpu", surface_spacing: float = 0.005):
+        """`surface_spacing` (m) sets the density of `HandState.surface_points`."""
+        self.config = config
+        self.name = config.name
+        self.surface_spacing = surface_spacing
+        self.dtype = dtype or torch.float32
+        self.device = torch.device(device)
+        try:
+            self.chain = pk.build_chain_from_urdf(config.urdf.text).to(dtype=self.dtype, device=self.device)
+        except Exception as error:
+            raise ConfigError(f"URDF {config.urdf_path} could not be turned into a kinematic chain "
+                              f"({type(error).__name__}: {error}).") from error
+        self.joint_names: list[str] = list(self.chain.get_joint_parameter_names())
+        if set(self.joint_names) != set(config.movable_joints):
+            raise ConfigError(f"URDF {config.urdf_path}: the kinematic chain has joints {self.joint_names}, "
+                              f"but the URDF declares {list(config.movable_joints)}; check for disconnected links.")
+        self.actuated_names = [j for j in self.joint_names if j not in config.coupling]
+        self.dof, self.actuated_dof = len(self.joint_names), len(self.actuated_names)
+        tensor = functools.partial(torch.tensor, dtype=self.dtype, device=self.device)
+
+        joints = {j.name: j for j in config.urdf.joints}
+        self.lower = tensor([joints[j].lower for j in self.joint_names])
+        """(dof,) lower joint limits."""
+        self.upper = tensor([joints[j].upper for j in self.joint_names])
+        """(dof,) upper joint limits."""
+        coupling = np.zeros((self.dof, self.actuated_dof))
+        offset = np.zeros(self.dof)
+        for i, name in enumerate(self.joint_names):
+            if name in config.coupling:
+                rule = config.coupling[name]
+                for source, k in rule.ratio.items():
+                    coupling[i, self.actuated_names.index(source)] = k
+                offset[i] = rule.offset
+            else:
+                coupling[i, self.actuated_names.index(name)] = 1.0
+        self.coupling_matrix = tensor(coupling)
+        """(dof, A) the A of q = A z + b."""
+        self.coupling_offset = tensor(offset)
+        """(dof,) the b of q = A z + b."""
+        actuated_index = [self.joint_names.index(j) for j in self.actuated_names]
+        self._actuated_index = torch.tensor(actuated_index, device=self.device)
+        self.actuated_lower = self.lower[self._actuated_index]
+        self.actuated_upper = self.upper[self._actuated_index]
+
+        self._build_geometry(tensor)
+
+    # ---------------------------------------------------------------- joints
+
+    def joints_from_actuated(self, actuated: torch.Tensor) -> torch.Tensor:
+        """(B, A) actuated values -> (B, dof) joint values through the coupling q = A z + b."""
+        return actuated @ self.coupling_matrix.T + self.coupling_offset
+
+    def actuated_from_joints(self, joints: torch.Tensor) -> torch.Tensor:
+        """(B, dof) -> (B, A): the actuated joints' values."""
+        return joints[..., self._actuated_index]
+
+    def preset(self, name: str) -> torch.Tensor:
+        """(A,) actuated values of a hand.yaml preset; joints it leaves out take 0 clamped to limits."""
+        if name not in self.config.presets:
+            raise ConfigError(f"hand {self.name!r} has no preset {name!r}; it has {', '.join(self.config.presets)}.")
+        values = self.config.presets[name]
+        z = torch.tensor([values.get(j, 0.0) for j in self.actuated_names], dtype=self.dtype, device=self.device)
+        return torch.clamp(z, self.actuated_lower, self.actuated_upper)
+
+    def clamp_actuated(self, actuated: torch.Tensor) -> torch.Tensor:
+        return torch.clamp(actuated, self.actuated_lower, self.actuated_upper)
+
+    # ---------------------------------------------------------------- kinematics
+
+    def forward_kinematics(self, joints: torch.Tensor, wrist: torch.Tensor | None = None) -> HandState:
+        """Link poses for joints (B, dof) and palm poses wrist (B, 4, 4) (identity when None)."""
+        if joints.ndim != 2 or joints.shape[1] != self.dof:
+            raise ValueError(f"joints must be (B, {self.dof}) for hand {self.name}, got {tuple(joints.shape)}")
+        batch = joints.shape[0]
+        frames = self.chain.forward_kinematics(joints)
+        mats = torch.stack([frames[name].get_matrix().expand(batch, 4, 4) for name in self.links], dim=1)
+        palm = mats[:, self._palm_index]
+        base = torch.linalg.inv(palm)
+        if wrist is not None:
+            base = wrist @ base
+        return HandState(self, base[:, None] @ mats, joints)
+
+    # ---------------------------------------------------------------- geometry
+
+    def signed_distance(self, state: HandState, points: torch.Tensor) -> torch.Tensor:
+        """Signed distance (m, negative inside) from points (B, N, 3) to the hand's collision geometry -> (B, N)."""
+        return self._primitive_distances(state, points).min(dim=-1).values
+
+    def _primitive_distances(self, state: HandState, points: torch.Tensor) -> torch.Tensor:
+        """(B, N, 3) -> (B, N, P_total): distance to every primitive, groups concatenated in `self.primitive_groups` order."""
+        out = []
+        for group in self.primitive_groups:
+            inv = torch.linalg.inv(state.primitive_poses(group))  # (B, P, 4, 4)
+            local = (inv[:, :, None, :3, :3] @ points[:, None, :, :, None]).squeeze(-1) + inv[:, :, None, :3, 3]
+            out.append(group.local_sdf(local).transpose(1, 2))
+        return torch.cat(out, dim=-1)
+
+    def self_penetration(self, state: HandState) -> torch.Tensor:
+        """(B,) deepest penetration (m, ≥ 0) of any link's surface samples into a non-adjacent link's primitives."""
+        dist = self._primitive_distances(state, state.surface_points)  # (B, S, P)
+        dist = dist.masked_fill(~self._self_collision_mask, float("inf"))
+        return (-dist.min(dim=-1).values).clamp(min=0).max(dim=-1).values
+
+    # ---------------------------------------------------------------- set-up
+
+    def _build_geometry(self, tensor) -> None:
+        cfg = self.config
+        prims = cfg.urdf.primitives
+        used = {cfg.palm_link, *(p.link for p in prims), *(c.link for c in cfg.contact_points),
+                *(link for link, _ in cfg.keypoints.values()), *cfg.fingertips}
+        if cfg.auto_contacts:
+            used.update(cfg.auto_contacts.links)
+        self.links: list[str] = [link for link in cfg.urdf.links if link in used]
+        self._palm_index = self.links.index(cfg.palm_link)
+        link_index = {name: i for i, name in enumerate(self.links)}
+
+        self.primitive_groups: list[_PrimitiveGroup] = []
+        ordered = []
+        for kind in ("sphere", "box", "cylinder"):
+            group = [p for p in prims if p.kind == kind]
+            if not group:
+                continue
+            ordered.extend(group)
+            self.primitive_groups.append(_PrimitiveGroup(
+                kind, torch.tensor([link_index[p.link] for p in group], device=self.device),
+                tensor(np.stack([p.origin for p in group])), tensor([list(p.size) for p in group])))
+        self.primitive_links = [p.link for p in ordered]
+        """Link of each primitive, in `_primitive_distances` column order."""
+
+        # Dense samples per link, minus those inside another primitive of the same link
+        # (a capsule's cylinder caps lie inside its end spheres).
+        def link_samples(link: str, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+            mine = [p for p in prims if p.link == link]
+            pts, nrm = [], []
+            for p in mine:
+                local_p, local_n = sample_surface(p.kind, p.size, spacing)
+                pts.append(local_p @ p.origin[:3, :3].T + p.origin[:3, 3])
+                nrm.append(local_n @ p.origin[:3, :3].T)
+            if not pts:
+                return np.zeros((0, 3)), np.zeros((0, 3))
+            pts, nrm = np.concatenate(pts), np.concatenate(nrm)
+            depth = np.full(len(pts), np.inf)
+            for p in mine:
+                inv = np.linalg.inv(p.origin)
+                depth = np.minimum(depth, primitive_sdf_numpy(p.kind, p.size, pts @ inv[:3, :3].T + inv[:3, 3]))
+            keep = depth > -1e-5
+            return pts[keep], nrm[keep]
+
+        surface = [(link, *link_samples(link, self.surface_spacing)) for link in self.links]
+        self._surface_link = torch.tensor([link_index[l] for l, p, _ in surface for _ in range(len(p))],
+                                          dtype=torch.long, device=self.device)
+        self._surface_xyz = tensor(np.concatenate([p for _, p, _ in surface]))
+        self._surface_normal = tensor(np.concatenate([n for _, _, n in surface]))
+        self._self_collision_mask = self._build_self_collision_mask(surface, ordered)
+
+        contacts = list(cfg.contact_points)
+        if cfg.auto_contacts:
+            contacts += self._auto_contacts(link_samples)
+        if not contacts:
+            raise ConfigError(f"{cfg.path}: no contact candidates could be generated; list `contacts.points`.")
+        self.contact_links: list[str] = [c.link for c in contacts]
+        """(C,) link of each contact candidate."""
+        self._contact_link = torch.tensor([link_index[c.link] for c in contacts], device=self.device)
+        self._contact_xyz = tensor([list(c.xyz) for c in contacts])
+        self._contact_normal = tensor([list(c.normal) for c in contacts])
+        self.fingertip_mask = torch.tensor([c.link in cfg.fingertips for c in contacts], device=self.device)
+        """(C,) bool: the contact candidate is on a fingertip link."""
+        finger_of_link = {link: f for f, links in cfg.fingers.items() for link in links}
+        self.contact_fingers: list[str] = [finger_of_link.get(c.link, "palm") for c in contacts]
+        """(C,) human finger name of each candidate's link, or "palm"."""
+
+        self.keypoint_names: list[str] = list(cfg.keypoints)
+        self.keypoint_indices = torch.tensor([KEYPOINT_NAMES.index(k) for k in self.keypoint_names], dtype=torch.long)
+        """(K,) index of each keypoint in the 21-point MANO order."""
+        self._keypoint_link = torch.tensor([link_index[link] for link, _ in cfg.keypoints.values()],
+                                           dtype=torch.long, device=self.device)
+        self._keypoint_xyz = tensor([list(xyz) for _, xyz in cfg.keypoints.values()]).reshape(-1, 3)
+
+    def _zero_link_poses(self) -> dict[str, np.ndarray]:
+        """Link poses relative to the palm at q = 0, float64 numpy (for set-up only)."""
+        chain = pk.build_chain_from_urdf(self.config.urdf.text).to(dtype=torch.float64)
+        frames = chain.forward_kinematics(torch.zeros(1, self.dof, dtype=torch.float64))
+        palm_inv = np.linalg.inv(frames[self.config.palm_link].get_matrix()[0].numpy())
+        return {name: palm_inv @ frames[name].get_matrix()[0].numpy() for name in self.config.urdf.links}
+
+    def _auto_contacts(self, link_samples) -> list:
+        from sdx.hands.config import ContactPoint
+
+        auto = self.config.auto_contacts
+        poses = self._zero_link_poses()
+        contacts = []
+        for link in auto.links:
+            if link in auto.palmar:
+                palmar = np.asarray(auto.palmar[link])
+            else:
+                palmar = poses[link][:3, :3].T @ self.config.approach
+            pts, nrm = link_samples(link, CONTACT_SAMPLE_SPACING)
+            facing = nrm @ palmar
+            keep = facing >= PALMAR_CONE_COS
+            if not keep.any():
+                raise ConfigError(f"{self.config.path}: `contacts.auto` found no palmar surface on link {link!r}; "
+                                  f"set `contacts.auto.palmar.{link}` to its palmar direction.")
+            pts, nrm, facing = pts[keep], nrm[keep], facing[keep]
+            for i in _farthest_point_indices(pts, auto.per_link, int(np.argmax(facing))):
+                contacts.append(ContactPoint(link, tuple(pts[i]), tuple(nrm[i] / np.linalg.norm(nrm[i]))))
+        return contacts
+
+    def _build_self_collision_mask(self, surface, ordered) -> torch.Tensor:
+        """(S, P) True where surface sample s may collide with primitive p (their links are not adjacent).
+
+        Links joined by fixed joints form one rigid body; two bodies are adjacent when a joint path
+        joins them through bodies that carry no collision geometry.
+        """
+        urdf = self.config.urdf
+        body = {link: link for link in urdf.links}
+
+        def find(link: str) -> str:
+            while body[link] != link:
+                link = body[link]
+            return link
+
+        for j in urdf.joints:
+            if not j.movable:
+                body[find(j.child)] = find(j.parent)
+        has_geometry = {find(p.link) for p in urdf.primitives}
+        neighbours: dict[str, set[str]] = {}
+        for j in urdf.joints:
+            if j.movable:
+                a, b = find(j.parent), find(j.child)
+                neighbours.setdefault(a, set()).add(b)
+                neighbours.setdefault(b, set()).add(a)
+
+        def adjacent_bodies(start: str) -> set[str]:
+            seen, frontier, found = {start}, [start], {start}
+            while frontier:
+                for nxt in neighbours.get(frontier.pop(), ()):
+                    if nxt in seen:
+                        continue
+                    seen.add(nxt)
+                    found.add(nxt)
+                    if nxt not in has_geometry:
+                        frontier.append(nxt)
+            return found
+
+        sample_bodies = [find(link) for link, p, _ in surface for _ in range(len(p))]
+        prim_bodies = [find(p.link) for p in ordered]
+        near = {b: adjacent_bodies(b) for b in set(sample_bodies)}
+        mask = np.array([[pb not in near[sb] for pb in prim_bodies] for sb in sample_bodies], dtype=bool)
+        return torch.tensor(mask, device=self.device).reshape(len(sample_bodies), len(prim_bodies))

@@ -1,0 +1,110 @@
+"""Analytic signed distances to, and surface samples on, collision primitives.
+
+All distances are in metres, negative inside. Points are given in the primitive's own frame
+(box centred at the origin; cylinder axis along z, centred at the origin).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import torch
+
+_EPS = 1e-12
+
+
+def _norm(x: torch.Tensor) -> torch.Tensor:
+    # A small epsilon keeps the gradient finite where x = 0.
+    return torch.sqrt((x * x).sum(-1) + _EPS)
+
+
+def sphere_sdf(points: torch.Tensor, radius: torch.Tensor) -> torch.Tensor:
+    """Signed distance to spheres at the origin. points (..., 3), radius broadcastable to (...)."""
+    return _norm(points) - radius
+
+
+def box_sdf(points: torch.Tensor, half: torch.Tensor) -> torch.Tensor:
+    """Signed distance to boxes centred at the origin. points (..., 3), half extents (..., 3)."""
+    q = points.abs() - half
+    outside = _norm(q.clamp(min=0.0))
+    inside = q.max(dim=-1).values.clamp(max=0.0)
+    return outside + inside
+
+
+def cylinder_sdf(points: torch.Tensor, radius: torch.Tensor, half_length: torch.Tensor) -> torch.Tensor:
+    """Signed distance to z-axis cylinders centred at the origin. points (..., 3); radius, half_length (...)."""
+    d = torch.stack([_norm(points[..., :2]) - radius, points[..., 2].abs() - half_length], dim=-1)
+    return d.max(dim=-1).values.clamp(max=0.0) + _norm(d.clamp(min=0.0))
+
+
+def primitive_sdf_numpy(kind: str, size: tuple[float, ...], points: np.ndarray) -> np.ndarray:
+    """The same distances for numpy points (N, 3) in the primitive frame, for one primitive."""
+    p = torch.as_tensor(points, dtype=torch.float64)
+    if kind == "sphere":
+        d = sphere_sdf(p, torch.tensor(size[0], dtype=torch.float64))
+    elif kind == "box":
+        d = box_sdf(p, torch.tensor(size, dtype=torch.float64))
+    else:
+        d = cylinder_sdf(p, torch.tensor(size[0], dtype=torch.float64), torch.tensor(size[1], dtype=torch.float64))
+    return d.numpy()
+
+
+def _fibonacci_sphere(n: int) -> np.ndarray:
+    i = np.arange(n) + 0.5
+    z = 1 - 2 * i / n
+    r = np.sqrt(np.clip(1 - z * z, 0, None))
+    phi = i * math.pi * (3 - math.sqrt(5))
+    return np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
+
+
+def _grid(a: float, b: float, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    """Cell-centred grid over [-a, a] × [-b, b]."""
+    na, nb = max(1, round(2 * a / spacing)), max(1, round(2 * b / spacing))
+    u = (np.arange(na) + 0.5) / na * 2 * a - a
+    v = (np.arange(nb) + 0.5) / nb * 2 * b - b
+    uu, vv = np.meshgrid(u, v, indexing="ij")
+    return uu.ravel(), vv.ravel()
+
+
+def sample_surface(kind: str, size: tuple[float, ...], spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    """Deterministic, roughly even surface samples with outward normals, in the primitive frame.
+
+    Returns points (N, 3) and unit normals (N, 3); `spacing` is the target sample distance in m.
+    """
+    if kind == "sphere":
+        radius = size[0]
+        n = max(8, math.ceil(4 * math.pi * radius**2 / spacing**2))
+        normals = _fibonacci_sphere(n)
+        return normals * radius, normals
+    if kind == "box":
+        points, normals = [], []
+        for axis in range(3):
+            u_axis, v_axis = [a for a in range(3) if a != axis]
+            u, v = _grid(size[u_axis], size[v_axis], spacing)
+            for sign in (-1.0, 1.0):
+                p = np.zeros((len(u), 3))
+                p[:, u_axis], p[:, v_axis], p[:, axis] = u, v, sign * size[axis]
+                n = np.zeros_like(p)
+                n[:, axis] = sign
+                points.append(p)
+                normals.append(n)
+        return np.concatenate(points), np.concatenate(normals)
+    if kind == "cylinder":
+        radius, half = size
+        n_around = max(8, math.ceil(2 * math.pi * radius / spacing))
+        n_along = max(1, round(2 * half / spacing))
+        theta = (np.arange(n_around) + 0.5) / n_around * 2 * math.pi
+        z = (np.arange(n_along) + 0.5) / n_along * 2 * half - half
+        tt, zz = np.meshgrid(theta, z, indexing="ij")
+        side_n = np.stack([np.cos(tt.ravel()), np.sin(tt.ravel()), np.zeros(tt.size)], axis=1)
+        side_p = side_n * radius + np.stack([np.zeros(zz.size), np.zeros(zz.size), zz.ravel()], axis=1)
+        u, v = _grid(radius, radius, spacing)
+        inside = u**2 + v**2 <= radius**2
+        u, v = u[inside], v[inside]
+        caps_p, caps_n = [], []
+        for sign in (-1.0, 1.0):
+            caps_p.append(np.stack([u, v, np.full(len(u), sign * half)], axis=1))
+            caps_n.append(np.tile([0.0, 0.0, sign], (len(u), 1)))
+        return np.concatenate([side_p, *caps_p]), np.concatenate([side_n, *caps_n])
+    raise ValueError(f"unknown primitive kind {kind!r}")

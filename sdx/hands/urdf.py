@@ -1,0 +1,149 @@
+"""Read the parts of a hand URDF that sdx needs: joints with limits and primitive collisions.
+
+Parsing goes through yourdfpy; every failure becomes a `ConfigError` naming the file.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from sdx.errors import ConfigError
+
+PRIMITIVE_KINDS = ("sphere", "box", "cylinder")
+
+
+@dataclass(frozen=True)
+class UrdfJoint:
+    name: str
+    kind: str
+    """"revolute", "prismatic", "continuous" or "fixed"."""
+    parent: str
+    child: str
+    lower: float
+    """Lower limit, rad or m (−π for a continuous joint)."""
+    upper: float
+    """Upper limit, rad or m (π for a continuous joint)."""
+
+    @property
+    def movable(self) -> bool:
+        return self.kind != "fixed"
+
+
+@dataclass(frozen=True)
+class CollisionPrimitive:
+    link: str
+    kind: str
+    """One of PRIMITIVE_KINDS."""
+    origin: np.ndarray
+    """(4, 4) pose of the primitive in its link frame."""
+    size: tuple[float, ...]
+    """sphere: (radius,); box: (half_x, half_y, half_z); cylinder: (radius, half_length), axis z. m."""
+
+
+@dataclass(frozen=True)
+class UrdfModel:
+    path: Path
+    text: str
+    """The URDF file's text, as handed to pytorch_kinematics."""
+    root: str
+    links: tuple[str, ...]
+    joints: tuple[UrdfJoint, ...]
+    primitives: tuple[CollisionPrimitive, ...]
+
+    def joint(self, name: str) -> UrdfJoint:
+        return next(j for j in self.joints if j.name == name)
+
+    def parent_of(self, link: str) -> str | None:
+        return next((j.parent for j in self.joints if j.child == link), None)
+
+
+def _size(path: Path, link: str, geometry) -> tuple[str, tuple[float, ...]]:
+    if geometry.sphere is not None:
+        return "sphere", (float(geometry.sphere.radius),)
+    if geometry.box is not None:
+        return "box", tuple(float(s) / 2 for s in geometry.box.size)
+    if geometry.cylinder is not None:
+        return "cylinder", (float(geometry.cylinder.radius), float(geometry.cylinder.length) / 2)
+    if geometry.mesh is not None:
+        raise ConfigError(
+            f"{path}: link {link!r} has a mesh collision ({geometry.mesh.filename}); sdx needs "
+            "primitive collisions (box, sphere, cylinder) — replace it with primitives sized to the link.")
+    raise ConfigError(f"{path}: link {link!r} has a collision with no geometry; give it a box, sphere or cylinder.")
+
+
+def _check_mesh_files(path: Path, robot) -> None:
+    for link in robot.links:
+        for element in list(link.visuals) + list(link.collisions):
+            mesh = element.geometry.mesh if element.geometry is not None else None
+            if mesh is None:
+                continue
+            name = mesh.filename.removeprefix("file://")
+            if name.startswith("package://"):
+                name = name.split("/", 3)[-1]
+            if not (path.parent / name).is_file() and not Path(name).is_file():
+                raise ConfigError(
+                    f"{path}: link {link.name!r} refers to mesh {mesh.filename!r}, which does not exist; "
+                    "fix the path (relative to the URDF) or remove the element.")
+
+
+def read_urdf(path: Path) -> UrdfModel:
+    """Parse `path` into an `UrdfModel`, or raise a ConfigError naming the file and the problem."""
+    import yourdfpy
+
+    if not path.is_file():
+        raise ConfigError(f"URDF {path} does not exist; check the `urdf` key of the hand.yaml.")
+    text = path.read_text()
+    try:
+        urdf = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False,
+                                  build_collision_scene_graph=False, load_collision_meshes=False)
+    except Exception as error:
+        raise ConfigError(f"URDF {path} could not be parsed ({type(error).__name__}: {error}); "
+                          "fix the XML.") from error
+    robot = urdf.robot
+    if not robot.links:
+        raise ConfigError(f"URDF {path} has no links; a hand needs at least a palm link.")
+    _check_mesh_files(path, robot)
+
+    joints = []
+    for j in robot.joints:
+        if j.type in ("revolute", "prismatic"):
+            if j.limit is None or j.limit.lower is None or j.limit.upper is None:
+                raise ConfigError(f"{path}: joint {j.name!r} has no <limit lower upper>; add them.")
+            lower, upper = float(j.limit.lower), float(j.limit.upper)
+        elif j.type == "continuous":
+            lower, upper = -math.pi, math.pi
+        elif j.type == "fixed":
+            lower = upper = 0.0
+        else:
+            raise ConfigError(f"{path}: joint {j.name!r} has type {j.type!r}; sdx supports "
+                              "revolute, prismatic, continuous and fixed joints.")
+        if not (math.isfinite(lower) and math.isfinite(upper)):
+            raise ConfigError(f"{path}: joint {j.name!r} has a non-finite limit ({lower}, {upper}); "
+                              "give finite numbers.")
+        if lower > upper:
+            raise ConfigError(f"{path}: joint {j.name!r} has lower limit {lower} above upper limit "
+                              f"{upper}; swap them.")
+        joints.append(UrdfJoint(j.name, j.type, j.parent, j.child, lower, upper))
+
+    children = {j.child for j in joints}
+    roots = [link.name for link in robot.links if link.name not in children]
+    if len(roots) != 1:
+        raise ConfigError(f"URDF {path} must form one tree; it has roots {roots}.")
+
+    primitives = []
+    for link in robot.links:
+        for collision in link.collisions:
+            kind, size = _size(path, link.name, collision.geometry)
+            if not all(math.isfinite(s) and s > 0 for s in size):
+                raise ConfigError(f"{path}: link {link.name!r} has a {kind} collision with size {size}; "
+                                  "sizes must be positive numbers.")
+            origin = np.eye(4) if collision.origin is None else np.asarray(collision.origin, float)
+            primitives.append(CollisionPrimitive(link.name, kind, origin, size))
+
+    return UrdfModel(path=path, text=text, root=roots[0],
+                     links=tuple(link.name for link in robot.links),
+                     joints=tuple(joints), primitives=tuple(primitives))

@@ -1,0 +1,97 @@
+"""Rotation helpers for the human prior: axis-angle, quaternions and the continuous 6D form.
+
+The 6D form (the first two columns of a rotation matrix, Zhou et al., CVPR 2019) is what the
+diffusion prior predicts, because it is continuous over SO(3) and any 6 numbers map back to a
+rotation by Gram–Schmidt.
+
+    >>> R = axis_angle_matrix(torch.tensor([[0.0, 0.0, 1.5708]]))   # (1, 3, 3)
+    >>> torch.allclose(matrix_from_6d(matrix_to_6d(R)), R, atol=1e-6)
+    True
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+
+def axis_angle_matrix(axis_angle: torch.Tensor) -> torch.Tensor:
+    """Rodrigues' formula: (..., 3) axis·angle vectors -> (..., 3, 3) rotation matrices."""
+    angle = axis_angle.norm(dim=-1, keepdim=True)
+    # Near zero the axis is undefined; the small-angle series keeps gradients finite there.
+    safe = torch.where(angle > 1e-8, angle, torch.ones_like(angle))
+    axis = axis_angle / safe
+    x, y, z = axis.unbind(-1)
+    zero = torch.zeros_like(x)
+    skew = torch.stack([zero, -z, y, z, zero, -x, -y, x, zero], dim=-1).reshape(*axis.shape[:-1], 3, 3)
+    sin = torch.sin(angle)[..., None]
+    cos = torch.cos(angle)[..., None]
+    eye = torch.eye(3, dtype=axis_angle.dtype, device=axis_angle.device).expand(skew.shape)
+    rotation = eye + sin * skew + (1 - cos) * (skew @ skew)
+    small = (angle[..., 0] <= 1e-8)[..., None, None]
+    if small.any():
+        x, y, z = axis_angle.unbind(-1)
+        zero = torch.zeros_like(x)
+        first_order = eye + torch.stack([zero, -z, y, z, zero, -x, -y, x, zero], -1).reshape(skew.shape)
+        rotation = torch.where(small, first_order, rotation)
+    return rotation
+
+
+def axis_rotation(axis: torch.Tensor, angle: torch.Tensor) -> torch.Tensor:
+    """Rotation by `angle` (...,) rad about the fixed unit `axis` (3,) -> (..., 3, 3)."""
+    return axis_angle_matrix(angle[..., None] * axis)
+
+
+def matrix_to_axis_angle(rotation: np.ndarray) -> np.ndarray:
+    """(..., 3, 3) rotation matrices -> (..., 3) axis·angle, in numpy (used for diversity metrics)."""
+    from scipy.spatial.transform import Rotation
+
+    flat = rotation.reshape(-1, 3, 3)
+    return Rotation.from_matrix(flat).as_rotvec().reshape(*rotation.shape[:-2], 3)
+
+
+def quaternion_wxyz_matrix(quaternion: np.ndarray) -> np.ndarray:
+    """Unit quaternion(s) (..., 4) in (w, x, y, z) order -> (..., 3, 3), in numpy."""
+    q = np.asarray(quaternion, dtype=float)
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    w, x, y, z = np.moveaxis(q, -1, 0)
+    return np.stack(
+        [
+            1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+            2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+            2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y),
+        ],
+        axis=-1,
+    ).reshape(*q.shape[:-1], 3, 3)
+
+
+def matrix_to_6d(rotation: torch.Tensor) -> torch.Tensor:
+    """(..., 3, 3) -> (..., 6): the first two columns, column-major (x axis, then y axis)."""
+    return torch.cat([rotation[..., :, 0], rotation[..., :, 1]], dim=-1)
+
+
+def matrix_from_6d(six: torch.Tensor) -> torch.Tensor:
+    """(..., 6) -> (..., 3, 3) by Gram–Schmidt on the two columns; the third is their cross product."""
+    a, b = six[..., :3], six[..., 3:]
+    x = torch.nn.functional.normalize(a, dim=-1)
+    y = torch.nn.functional.normalize(b - (x * b).sum(-1, keepdim=True) * x, dim=-1)
+    z = torch.cross(x, y, dim=-1)
+    return torch.stack([x, y, z], dim=-1)
+
+
+def frame_from_axes(x_axis: torch.Tensor, z_axis: torch.Tensor) -> torch.Tensor:
+    """Right-handed rotation (..., 3, 3) with the given z axis and x axis projected orthogonal to it."""
+    z = torch.nn.functional.normalize(z_axis, dim=-1)
+    x = x_axis - (x_axis * z).sum(-1, keepdim=True) * z
+    x = torch.nn.functional.normalize(x, dim=-1)
+    y = torch.cross(z, x, dim=-1)
+    return torch.stack([x, y, z], dim=-1)
+
+
+def homogeneous(rotation: torch.Tensor, translation: torch.Tensor) -> torch.Tensor:
+    """(..., 3, 3) and (..., 3) -> (..., 4, 4)."""
+    pose = torch.zeros(*rotation.shape[:-2], 4, 4, dtype=rotation.dtype, device=rotation.device)
+    pose[..., :3, :3] = rotation
+    pose[..., :3, 3] = translation
+    pose[..., 3, 3] = 1.0
+    return pose

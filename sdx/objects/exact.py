@@ -1,0 +1,140 @@
+"""Exact signed distance to a triangle mesh, through NVIDIA Warp's CPU mesh queries.
+
+This is the reference that the fast grid SDF (`sdx.objects.sdf`) is built from and checked against.
+Warp runs its kernels on one CPU thread; measured here it answers about 0.3-0.5 M queries/s on a
+16k-triangle YCB scan, some 60x faster than trimesh's closest-point query, but well under the
+2 M queries/s an optimizer needs, which is why queries go through the grid.
+
+Example:
+    exact = ExactMeshDistance(mesh)
+    distance, closest = exact.query(points)   # (N,), (N, 3); positive outside
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+import tempfile
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+import trimesh
+
+
+@contextlib.contextmanager
+def _quiet_native_stderr():
+    """Hide what Warp's native library writes to stderr while it starts.
+
+    On a machine without a CUDA driver Warp prints a warning from C code, which every sdx
+    command would otherwise show. Anything else written meanwhile is passed on.
+    """
+    try:
+        fd = sys.stderr.fileno()
+    except (AttributeError, OSError, ValueError):
+        yield
+        return
+    sys.stderr.flush()
+    saved = os.dup(fd)
+    with tempfile.TemporaryFile(mode="w+b") as sink:
+        os.dup2(sink.fileno(), fd)
+        try:
+            yield
+        finally:
+            os.dup2(saved, fd)
+            os.close(saved)
+            sink.seek(0)
+            lines = sink.read().decode(errors="replace").splitlines()
+            passed_on = [line for line in lines if "CUDA driver" not in line]
+            if passed_on:
+                print("\n".join(passed_on), file=sys.stderr)
+
+
+@lru_cache(maxsize=1)
+def _warp() -> Any:
+    """Import and start Warp once per process, quietly; returns the module and its kernels."""
+    try:
+        import warp as wp
+    except ImportError as error:  # pragma: no cover - warp-lang is a dependency
+        raise ImportError(
+            "sdx needs NVIDIA Warp for exact mesh distances; install it with `pip install warp-lang`."
+        ) from error
+    wp.config.log_level = wp.LOG_ERROR
+    with _quiet_native_stderr():
+        wp.init()
+    return wp, _build_kernels(wp)
+
+
+def _build_kernels(wp: Any) -> dict[str, Any]:
+    """Define the Warp kernels (compiled for the CPU on first launch, then cached by Warp)."""
+
+    @wp.kernel
+    def signed_closest_point(
+        mesh_id: wp.uint64,
+        points: wp.array(dtype=wp.vec3),
+        max_distance: float,
+        out_distance: wp.array(dtype=float),
+        out_closest: wp.array(dtype=wp.vec3),
+    ):
+        tid = wp.tid()
+        p = points[tid]
+        # The winding number gives the right sign near badly shaped triangles of scans, where
+        # the pseudo-normal test of `mesh_query_point_sign_normal` can flip.
+        hit = wp.mesh_query_point_sign_winding_number(mesh_id, p, max_distance, 2.0, 0.5)
+        if hit.result:
+            closest = wp.mesh_eval_position(mesh_id, hit.face, hit.u, hit.v)
+            out_distance[tid] = wp.length(p - closest) * hit.sign
+            out_closest[tid] = closest
+        else:
+            out_distance[tid] = max_distance
+            out_closest[tid] = p
+
+    return {"signed_closest_point": signed_closest_point}
+
+
+class ExactMeshDistance:
+    """Exact signed distance (positive outside) and closest surface point for one mesh.
+
+    The mesh should be watertight with outward normals (`sdx.objects.repair` makes it so); the
+    sign comes from the generalized winding number, so small defects do not flip it.
+    """
+
+    def __init__(self, mesh: trimesh.Trimesh):
+        wp, kernels = _warp()
+        self._wp = wp
+        self._kernel = kernels["signed_closest_point"]
+        vertices = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
+        faces = np.ascontiguousarray(mesh.faces, dtype=np.int32).ravel()
+        self._mesh = wp.Mesh(
+            points=wp.array(vertices, dtype=wp.vec3, device="cpu"),
+            indices=wp.array(faces, dtype=wp.int32, device="cpu"),
+            support_winding_number=True,
+        )
+        # Far beyond any hand-graspable object, so every query finds its closest point.
+        self._max_distance = float(10.0 + np.linalg.norm(mesh.extents))
+
+    def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Signed distance and closest point.
+
+        Args:
+            points: (N, 3) metres, in the mesh's frame.
+        Returns:
+            distance (N,) float64 metres, positive outside; closest (N, 3) float64 metres.
+        """
+        wp = self._wp
+        points = np.ascontiguousarray(np.asarray(points, dtype=np.float32).reshape(-1, 3))
+        count = len(points)
+        if count == 0:
+            return np.zeros(0), np.zeros((0, 3))
+        distance = wp.zeros(count, dtype=float, device="cpu")
+        closest = wp.zeros(count, dtype=wp.vec3, device="cpu")
+        wp.launch(
+            self._kernel,
+            dim=count,
+            inputs=[self._mesh.id, wp.array(points, dtype=wp.vec3, device="cpu"), self._max_distance],
+            outputs=[distance, closest],
+            device="cpu",
+        )
+        wp.synchronize_device("cpu")
+        return distance.numpy().astype(np.float64), closest.numpy().astype(np.float64)
