@@ -126,6 +126,7 @@ class ArmModel:
         self.home = torch.tensor(home, dtype=dtype, device=self.device)
         self._origins = [torch.tensor(j.origin, dtype=dtype, device=self.device) for j in self.chain]
         self._axes = [None if j.axis is None else torch.tensor(j.axis, dtype=dtype, device=self.device) for j in self.chain]
+        self._is_z_axis = [j.axis is not None and bool(np.allclose(j.axis, (0.0, 0.0, 1.0))) for j in self.chain]
 
         spheres: list[CollisionSphere] = []
         for link_element in root.findall("link"):
@@ -171,46 +172,65 @@ class ArmModel:
         )
 
     def _walk(self, q: torch.Tensor) -> tuple[list[torch.Tensor], list[torch.Tensor], list[torch.Tensor]]:
-        """Link poses (one per link, (B, 4, 4)), and per movable joint its world axis and origin."""
+        """Per link its rotation (B, 3, 3) and position (B, 3), and per movable joint its world axis (B, 3).
+
+        Rotations and translations are kept apart (no 4x4 products) and a joint about its own z
+        axis is applied by mixing two columns: both matter, FK runs inside every IK iteration.
+        """
         batch = q.shape[0]
-        pose = torch.eye(4, dtype=q.dtype, device=q.device).expand(batch, 4, 4)
-        link_poses, axes, origins = [pose], [], []
+        rotation = torch.eye(3, dtype=q.dtype, device=q.device).expand(batch, 3, 3)
+        position = torch.zeros(batch, 3, dtype=q.dtype, device=q.device)
+        rotations, positions, axes = [rotation], [position], []
         index = 0
-        for origin, axis in zip(self._origins, self._axes):
-            pose = pose @ origin
+        for origin, axis, z_axis in zip(self._origins, self._axes, self._is_z_axis):
+            position = position + rotation @ origin[:3, 3]
+            rotation = rotation @ origin[:3, :3]
             if axis is not None:
-                axes.append(pose[:, :3, :3] @ axis)
-                origins.append(pose[:, :3, 3])
-                rotation = torch.eye(4, dtype=q.dtype, device=q.device).repeat(batch, 1, 1)
-                rotation[:, :3, :3] = axis_angle_matrix(axis, q[:, index])
-                pose = pose @ rotation
+                angle = q[:, index]
+                if z_axis:
+                    axes.append(rotation[:, :, 2])
+                    c, s = torch.cos(angle)[:, None], torch.sin(angle)[:, None]
+                    x_column, y_column = rotation[:, :, 0], rotation[:, :, 1]
+                    rotation = torch.stack([c * x_column + s * y_column, c * y_column - s * x_column, rotation[:, :, 2]], -1)
+                else:
+                    axes.append(rotation @ axis)
+                    rotation = rotation @ axis_angle_matrix(axis, angle)
                 index += 1
-            link_poses.append(pose)
-        return link_poses, axes, origins
+            rotations.append(rotation)
+            positions.append(position)
+        return rotations, positions, axes
+
+    def _joint_positions(self, positions: list[torch.Tensor]) -> list[torch.Tensor]:
+        return [positions[i + 1] for i, axis in enumerate(self._axes) if axis is not None]
 
     def forward_kinematics(self, q: torch.Tensor) -> torch.Tensor:
         """Tip (tool0) pose in the base frame: q (B, dof) rad -> (B, 4, 4)."""
-        return self._walk(q)[0][-1]
+        rotations, positions, _ = self._walk(q)
+        return _homogeneous(rotations[-1], positions[-1])
 
     def link_poses(self, q: torch.Tensor) -> torch.Tensor:
         """Every link's pose in the base frame: q (B, dof) -> (B, L, 4, 4), order `self.links`."""
-        return torch.stack(self._walk(q)[0], 1)
+        rotations, positions, _ = self._walk(q)
+        return _homogeneous(torch.stack(rotations, 1), torch.stack(positions, 1))
 
     def forward_kinematics_with_jacobian(self, q: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Tip pose (B, 4, 4) and geometric Jacobian (B, 6, dof): rows (linear; angular), base frame."""
-        link_poses, axes, origins = self._walk(q)
-        tip = link_poses[-1]
+        rotations, positions, axes = self._walk(q)
         axis = torch.stack(axes, -1)  # (B, 3, dof)
-        lever = tip[:, :3, 3:4] - torch.stack(origins, -1)  # (B, 3, dof)
+        # A joint's origin is its child link's origin (rotation about the axis does not move it).
+        lever = positions[-1][..., None] - torch.stack(self._joint_positions(positions), -1)
         linear = torch.cross(axis, lever, dim=1)
-        return tip, torch.cat([linear, axis], 1)
+        return _homogeneous(rotations[-1], positions[-1]), torch.cat([linear, axis], 1)
 
     def sphere_world(self, q: torch.Tensor, base_pose: torch.Tensor | None = None) -> torch.Tensor:
         """Collision sphere centres: q (B, dof) -> (B, S, 3); in world if `base_pose` (4, 4) is given."""
-        poses = self.link_poses(q)[:, self.sphere_link_index]  # (B, S, 4, 4)
+        rotations, positions, _ = self._walk(q)
+        rotation = torch.stack(rotations, 1)[:, self.sphere_link_index]  # (B, S, 3, 3)
+        centers = (rotation @ self.sphere_centers[None, :, :, None]).squeeze(-1) + torch.stack(positions, 1)[:, self.sphere_link_index]
         if base_pose is not None:
-            poses = base_pose.to(poses) @ poses
-        return (poses[..., :3, :3] @ self.sphere_centers[None, :, :, None]).squeeze(-1) + poses[..., :3, 3]
+            base_pose = base_pose.to(centers)
+            centers = centers @ base_pose[:3, :3].T + base_pose[:3, 3]
+        return centers
 
     def clamp(self, q: torch.Tensor) -> torch.Tensor:
         """Clamp joint angles (B, dof) into the limits."""
@@ -220,3 +240,12 @@ class ArmModel:
 def load_ur5e(dtype: torch.dtype = torch.float64, device: str | torch.device = "cpu") -> ArmModel:
     """The UR5e shipped with sdx (`sdx/arm/ur5e.urdf`), tip at `ur5e_tool0`."""
     return ArmModel(UR5E_URDF, dtype=dtype, device=device)
+
+
+def _homogeneous(rotation: torch.Tensor, position: torch.Tensor) -> torch.Tensor:
+    """Stack rotation (..., 3, 3) and position (..., 3) into poses (..., 4, 4)."""
+    pose = torch.zeros(*rotation.shape[:-2], 4, 4, dtype=rotation.dtype, device=rotation.device)
+    pose[..., :3, :3] = rotation
+    pose[..., :3, 3] = position
+    pose[..., 3, 3] = 1.0
+    return pose

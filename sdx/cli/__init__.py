@@ -18,8 +18,6 @@ from sdx.errors import UserError
 COMMAND_MODULES = (
     "plugins",
     "hands",
-    "objects",
-    "metrics",
     "bench",
 )
 

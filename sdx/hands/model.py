@@ -263,21 +263,22 @@ class Hand:
         # Dense samples per link, minus those inside another primitive of the same link
         # (a capsule's cylinder caps lie inside its end spheres).
         def link_samples(link: str, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+            # Samples of each primitive that lie inside or on another primitive of the same link
+            # are dropped: a capsule's cylinder caps and their rims lie within its end spheres.
             mine = [p for p in prims if p.link == link]
             pts, nrm = [], []
-            for p in mine:
+            for i, p in enumerate(mine):
                 local_p, local_n = sample_surface(p.kind, p.size, spacing)
-                pts.append(local_p @ p.origin[:3, :3].T + p.origin[:3, 3])
-                nrm.append(local_n @ p.origin[:3, :3].T)
+                world_p = local_p @ p.origin[:3, :3].T + p.origin[:3, 3]
+                keep = np.ones(len(world_p), dtype=bool)
+                for other in mine[:i] + mine[i + 1:]:
+                    inv = np.linalg.inv(other.origin)
+                    keep &= primitive_sdf_numpy(other.kind, other.size, world_p @ inv[:3, :3].T + inv[:3, 3]) > 1e-4
+                pts.append(world_p[keep])
+                nrm.append((local_n @ p.origin[:3, :3].T)[keep])
             if not pts:
                 return np.zeros((0, 3)), np.zeros((0, 3))
-            pts, nrm = np.concatenate(pts), np.concatenate(nrm)
-            depth = np.full(len(pts), np.inf)
-            for p in mine:
-                inv = np.linalg.inv(p.origin)
-                depth = np.minimum(depth, primitive_sdf_numpy(p.kind, p.size, pts @ inv[:3, :3].T + inv[:3, 3]))
-            keep = depth > -1e-5
-            return pts[keep], nrm[keep]
+            return np.concatenate(pts), np.concatenate(nrm)
 
         surface = [(link, *link_samples(link, self.surface_spacing)) for link in self.links]
         self._surface_link = torch.tensor([link_index[l] for l, p, _ in surface for _ in range(len(p))],

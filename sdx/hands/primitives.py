@@ -11,12 +11,24 @@ import math
 import numpy as np
 import torch
 
-_EPS = 1e-12
+_EPS = 1e-18
 
 
 def _norm(x: torch.Tensor) -> torch.Tensor:
-    # A small epsilon keeps the gradient finite where x = 0.
+    # A tiny epsilon keeps the gradient finite where x = 0 (bias 1e-9 m).
     return torch.sqrt((x * x).sum(-1) + _EPS)
+
+
+def _from_face_distances(q: torch.Tensor) -> torch.Tensor:
+    """Signed distance from per-axis face distances q (..., k): exact for boxes and cylinders.
+
+    Inside (and on) the surface the distance is the largest q, whose gradient is the nearest
+    face's normal; outside it is the length of the positive part.
+    """
+    inner = q.max(dim=-1).values
+    outer = torch.sqrt((q.clamp(min=0.0) ** 2).sum(-1).clamp(min=_EPS))
+    # Within 1 nm of the surface the inner branch is used, so the gradient stays the face normal.
+    return torch.where(inner > 1e-9, outer, inner)
 
 
 def sphere_sdf(points: torch.Tensor, radius: torch.Tensor) -> torch.Tensor:
@@ -26,16 +38,13 @@ def sphere_sdf(points: torch.Tensor, radius: torch.Tensor) -> torch.Tensor:
 
 def box_sdf(points: torch.Tensor, half: torch.Tensor) -> torch.Tensor:
     """Signed distance to boxes centred at the origin. points (..., 3), half extents (..., 3)."""
-    q = points.abs() - half
-    outside = _norm(q.clamp(min=0.0))
-    inside = q.max(dim=-1).values.clamp(max=0.0)
-    return outside + inside
+    return _from_face_distances(points.abs() - half)
 
 
 def cylinder_sdf(points: torch.Tensor, radius: torch.Tensor, half_length: torch.Tensor) -> torch.Tensor:
     """Signed distance to z-axis cylinders centred at the origin. points (..., 3); radius, half_length (...)."""
     d = torch.stack([_norm(points[..., :2]) - radius, points[..., 2].abs() - half_length], dim=-1)
-    return d.max(dim=-1).values.clamp(max=0.0) + _norm(d.clamp(min=0.0))
+    return _from_face_distances(d)
 
 
 def primitive_sdf_numpy(kind: str, size: tuple[float, ...], points: np.ndarray) -> np.ndarray:

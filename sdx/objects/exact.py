@@ -7,7 +7,7 @@ Warp runs its kernels on one CPU thread; measured here it answers about 0.3-0.5 
 
 Example:
     exact = ExactMeshDistance(mesh)
-    distance, closest = exact.query(points)   # (N,), (N, 3); positive outside
+    distance, gradient, closest = exact.query(points)   # (N,), (N, 3), (N, 3)
 """
 
 from __future__ import annotations
@@ -70,11 +70,13 @@ def _build_kernels(wp: Any) -> dict[str, Any]:
     """Define the Warp kernels (compiled for the CPU on first launch, then cached by Warp)."""
 
     @wp.kernel
-    def signed_closest_point(
+    def signed_distance_gradient(
         mesh_id: wp.uint64,
         points: wp.array(dtype=wp.vec3),
         max_distance: float,
+        surface_tolerance: float,
         out_distance: wp.array(dtype=float),
+        out_gradient: wp.array(dtype=wp.vec3),
         out_closest: wp.array(dtype=wp.vec3),
     ):
         tid = wp.tid()
@@ -84,13 +86,21 @@ def _build_kernels(wp: Any) -> dict[str, Any]:
         hit = wp.mesh_query_point_sign_winding_number(mesh_id, p, max_distance, 2.0, 0.5)
         if hit.result:
             closest = wp.mesh_eval_position(mesh_id, hit.face, hit.u, hit.v)
-            out_distance[tid] = wp.length(p - closest) * hit.sign
+            offset = p - closest
+            length = wp.length(offset)
+            out_distance[tid] = length * hit.sign
             out_closest[tid] = closest
+            if length > surface_tolerance:
+                out_gradient[tid] = offset * (hit.sign / length)
+            else:
+                # On the surface the direction to the closest point is rounding noise.
+                out_gradient[tid] = wp.mesh_eval_face_normal(mesh_id, hit.face)
         else:
             out_distance[tid] = max_distance
+            out_gradient[tid] = wp.vec3(0.0, 0.0, 1.0)
             out_closest[tid] = p
 
-    return {"signed_closest_point": signed_closest_point}
+    return {"signed_distance_gradient": signed_distance_gradient}
 
 
 class ExactMeshDistance:
@@ -103,7 +113,7 @@ class ExactMeshDistance:
     def __init__(self, mesh: trimesh.Trimesh):
         wp, kernels = _warp()
         self._wp = wp
-        self._kernel = kernels["signed_closest_point"]
+        self._kernel = kernels["signed_distance_gradient"]
         vertices = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
         faces = np.ascontiguousarray(mesh.faces, dtype=np.int32).ravel()
         self._mesh = wp.Mesh(
@@ -114,27 +124,39 @@ class ExactMeshDistance:
         # Far beyond any hand-graspable object, so every query finds its closest point.
         self._max_distance = float(10.0 + np.linalg.norm(mesh.extents))
 
-    def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Signed distance and closest point.
+    def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Signed distance, its gradient and the closest surface point.
 
         Args:
             points: (N, 3) metres, in the mesh's frame.
         Returns:
-            distance (N,) float64 metres, positive outside; closest (N, 3) float64 metres.
+            distance (N,) metres, positive outside; gradient (N, 3), the unit vector away from
+            the closest point (outward), or the face normal within 1 micrometre of the
+            surface; closest (N, 3) metres. All float64.
         """
         wp = self._wp
         points = np.ascontiguousarray(np.asarray(points, dtype=np.float32).reshape(-1, 3))
         count = len(points)
         if count == 0:
-            return np.zeros(0), np.zeros((0, 3))
+            return np.zeros(0), np.zeros((0, 3)), np.zeros((0, 3))
         distance = wp.zeros(count, dtype=float, device="cpu")
+        gradient = wp.zeros(count, dtype=wp.vec3, device="cpu")
         closest = wp.zeros(count, dtype=wp.vec3, device="cpu")
         wp.launch(
             self._kernel,
             dim=count,
-            inputs=[self._mesh.id, wp.array(points, dtype=wp.vec3, device="cpu"), self._max_distance],
-            outputs=[distance, closest],
+            inputs=[
+                self._mesh.id,
+                wp.array(points, dtype=wp.vec3, device="cpu"),
+                self._max_distance,
+                1e-6,
+            ],
+            outputs=[distance, gradient, closest],
             device="cpu",
         )
         wp.synchronize_device("cpu")
-        return distance.numpy().astype(np.float64), closest.numpy().astype(np.float64)
+        return (
+            distance.numpy().astype(np.float64),
+            gradient.numpy().astype(np.float64),
+            closest.numpy().astype(np.float64),
+        )

@@ -1,0 +1,93 @@
+"""The table scene shared by IK and the simulators: table, arm base, object placement, hand mount.
+
+World frame: z up, the table top at z = `table_top` (m), the object resting on it at
+`object_xy`, the arm's base on the table at `arm_base_xy`, yawed to face the object.
+
+Example::
+
+    scene = TableScene()
+    world_from_object = scene.object_pose(mesh.vertices)     # (4, 4)
+    tool_from_palm = mount_transform(mount=None, fingers_axis=(0, 0, -1), approach=(0, 1, 0))
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sdx.arm.transforms import pose_matrix
+from sdx.errors import ConfigError
+
+
+@dataclass(frozen=True)
+class TableScene:
+    """Where the table, the arm and the object are. Units m and rad."""
+
+    table_top: float = 0.0
+    """Height of the table's top surface (m)."""
+    table_size: tuple[float, float, float] = (1.6, 1.0, 0.05)
+    """Table box length along x, width along y, thickness (m); centred under the object."""
+    object_xy: tuple[float, float] = (0.0, 0.0)
+    """Where the object's lowest point's vertical line meets the table: the object frame's x, y in world (m)."""
+    arm_base_xy: tuple[float, float] = (-0.45, 0.0)
+    """Arm base position on the table (m): 0.45 m from the object, inside the UR5e's 0.85 m reach."""
+    arm_base_yaw: float = 0.0
+    """Arm base yaw (rad). At yaw 0 the UR5e's zero configuration stretches toward +x, i.e. toward the object."""
+    lift_height: float = 0.2
+    """How far the lift keyframe raises the wrist above the squeeze keyframe (m); must exceed tau_z = 0.1 m."""
+
+    def arm_base_pose(self) -> np.ndarray:
+        """(4, 4) world pose of `ur5e_base_link`."""
+        return pose_matrix((*self.arm_base_xy, self.table_top), (0.0, 0.0, self.arm_base_yaw))
+
+    def object_pose(self, vertices: np.ndarray) -> np.ndarray:
+        """(4, 4) world pose of the object frame: axes kept, lowest vertex on the table top.
+
+        The object keeps its canonical orientation (no stable-pose search); an object that is not
+        stable that way tips over in simulation, which the lift verdict then records.
+        """
+        lowest = float(np.asarray(vertices)[:, 2].min())
+        return pose_matrix((*self.object_xy, self.table_top - lowest))
+
+    def table_pose(self) -> np.ndarray:
+        """(4, 4) world pose of the table box centre."""
+        return pose_matrix((self.object_xy[0], self.object_xy[1], self.table_top - self.table_size[2] / 2))
+
+
+def _unit(vector, name: str) -> np.ndarray:
+    vector = np.asarray(vector, dtype=float)
+    norm = np.linalg.norm(vector)
+    if vector.shape != (3,) or not np.isfinite(norm) or norm < 1e-9:
+        raise ConfigError(f"hand {name} must be a non-zero 3-vector, got {vector.tolist()}")
+    return vector / norm
+
+
+def mount_transform(
+    mount: np.ndarray | None,
+    fingers_axis=(0.0, 0.0, 1.0),
+    approach=(1.0, 0.0, 0.0),
+) -> np.ndarray:
+    """Palm pose in the arm's tool0 frame (z out of the flange), (4, 4).
+
+    A hand that declares `mount` (its hand.yaml `mount`, given here as a (4, 4) matrix) uses it.
+    Otherwise the default: the palm origin on the flange face, the fingers extending along the
+    flange axis (+z of tool0) and the palm facing +x of tool0. A real adapter plate adds an offset
+    along z; declare it in hand.yaml to have IK account for it.
+    """
+    if mount is not None:
+        mount = np.asarray(mount, dtype=float)
+        if mount.shape != (4, 4) or not np.all(np.isfinite(mount)):
+            raise ConfigError("hand mount must be a finite (4, 4) pose of the palm in the flange frame")
+        return mount
+    fingers, facing = _unit(fingers_axis, "fingers_axis"), _unit(approach, "approach")
+    facing = facing - fingers * float(facing @ fingers)
+    if np.linalg.norm(facing) < 1e-6:
+        raise ConfigError("hand approach and fingers_axis must not be parallel")
+    facing /= np.linalg.norm(facing)
+    # Columns: the tool's x (palm facing), y, z (fingers) axes written in the palm frame.
+    palm_axes = np.stack([facing, np.cross(fingers, facing), fingers], 1)
+    pose = np.eye(4)
+    pose[:3, :3] = palm_axes.T  # tool_from_palm rotation
+    return pose
+

@@ -1,0 +1,249 @@
+"""`sdx hands new`: write a ready-to-install hand plugin folder.
+
+From a user's URDF, the hand.yaml is drafted from the kinematic tree: the root is the palm, each
+branch from it a finger, the last link with geometry on a branch its fingertip, the fingers'
+direction and the closing direction measured by forward kinematics. Every drafted value is
+marked in the file for the author to confirm. Without a URDF, a small two-finger example hand
+written by sdx is used, so the flow can be tried end to end.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from sdx.errors import UserError
+from sdx.hands.config import HUMAN_FINGERS
+from sdx.hands.urdf import read_urdf
+
+EXAMPLE_URDF = """<?xml version="1.0"?>
+<!-- A two-finger example hand written by sdx: palm faces +y, fingers extend along +z. -->
+<robot name="{name}">
+  <link name="palm">
+    <inertial><origin xyz="0 0 0"/><mass value="0.3"/><inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="0 0 0.04"/><geometry><box size="0.08 0.02 0.08"/></geometry></collision>
+  </link>
+{fingers}
+</robot>
+"""
+EXAMPLE_FINGER = """  <link name="{f}_1">
+    <inertial><origin xyz="0 0 0"/><mass value="0.03"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="0 0 0.02"/><geometry><cylinder radius="0.009" length="0.04"/></geometry></collision>
+    <collision><origin xyz="0 0 0.04"/><geometry><sphere radius="0.009"/></geometry></collision>
+  </link>
+  <link name="{f}_2">
+    <inertial><origin xyz="0 0 0"/><mass value="0.02"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="0 0 0.015"/><geometry><cylinder radius="0.008" length="0.03"/></geometry></collision>
+    <collision><origin xyz="0 0 0.03"/><geometry><sphere radius="0.008"/></geometry></collision>
+  </link>
+  <joint name="{f}_joint_1" type="revolute">
+    <parent link="palm"/><child link="{f}_1"/><origin xyz="{x} 0 0.09"/><axis xyz="-1 0 0"/>
+    <limit lower="0" upper="1.6" effort="2" velocity="5"/>
+  </joint>
+  <joint name="{f}_joint_2" type="revolute">
+    <parent link="{f}_1"/><child link="{f}_2"/><origin xyz="0 0 0.04"/><axis xyz="-1 0 0"/>
+    <limit lower="0" upper="1.6" effort="1" velocity="5"/>
+  </joint>
+"""
+
+PYPROJECT = """[build-system]
+requires = ["setuptools>=68"]
+build-backend = "setuptools.build_meta"
+
+[project]
+name = "sdx-hand-{dash}"
+version = "0.1.0"
+description = "{name} hand model for sdx"
+requires-python = ">=3.10"
+dependencies = ["sdx"]
+
+[project.entry-points."sdx.hands"]
+{name} = "{package}:spec"
+
+[tool.setuptools]
+packages = ["{package}"]
+
+[tool.setuptools.package-data]
+{package} = ["*.yaml", "*.urdf"]
+"""
+
+INIT = '''"""{name} hand for sdx."""
+
+from pathlib import Path
+
+from sdx.specs import HandSpec
+
+spec = HandSpec(name="{name}", config=Path(__file__).parent / "hand.yaml", description="{description}")
+'''
+
+README = """# {name}
+
+A hand plugin for sdx, created by `sdx hands new`.
+
+- Model: `{package}/{urdf}` ({source}).
+- Grasping facts: `{package}/hand.yaml` (schema: sdx docs/hand-yaml.md). Values marked `# check`
+  were drafted from the kinematic tree by forward kinematics; confirm them.
+- How the model was derived: (say where the kinematic numbers come from, and cite the source).
+
+Try it without installing: `sdx hands check {package}/hand.yaml`.
+Install it: `pip install -e .`, then `sdx hands list` shows `{name}`.
+Test it: `pytest tests/`.
+"""
+
+TEST = '''"""Conformance and size of the {name} hand (written by `sdx hands new`)."""
+
+from pathlib import Path
+
+from sdx.hands import load_hand
+from sdx.testing import assert_hand_conforms
+
+HAND_YAML = str(Path(__file__).resolve().parents[1] / "{package}" / "hand.yaml")
+
+
+def test_conforms_to_sdx():
+    assert_hand_conforms(HAND_YAML)
+
+
+def test_joint_counts():
+    hand = load_hand(HAND_YAML)
+    assert (hand.dof, hand.actuated_dof) == ({dof}, {dof})
+'''
+
+
+def _fingers_from_tree(urdf) -> list[list[str]]:
+    """Branches of the kinematic tree from the root, each a list of links with geometry."""
+    children: dict[str, list[str]] = {}
+    for j in urdf.joints:
+        children.setdefault(j.parent, []).append(j.child)
+    has_geometry = {p.link for p in urdf.primitives}
+    chains = []
+
+    def walk(link: str, chain: list[str]) -> None:
+        chain = chain + ([link] if link in has_geometry else [])
+        if not children.get(link):
+            if chain:
+                chains.append(chain)
+            return
+        for child in children[link]:
+            walk(child, chain)
+
+    for child in children.get(urdf.root, []):
+        walk(child, [])
+    return chains
+
+
+def draft_hand_yaml(name: str, urdf_file: str, urdf) -> tuple[str, int]:
+    """The text of a drafted hand.yaml for `urdf`, and its number of movable joints."""
+    import pytorch_kinematics as pk
+
+    chains = _fingers_from_tree(urdf)
+    if not chains:
+        raise UserError(f"{urdf.path}: no links with collision primitives hang below the root "
+                        f"{urdf.root!r}; add collisions to the finger links.")
+    if len(chains) > len(HUMAN_FINGERS):
+        raise UserError(f"{urdf.path}: found {len(chains)} fingers; sdx maps at most five onto human fingers.")
+    chain = pk.build_chain_from_urdf(urdf.text).to(dtype=torch.float64)
+    names = chain.get_joint_parameter_names()
+    limits = {j.name: (j.lower, j.upper) for j in urdf.joints}
+    lo = np.array([limits[n][0] for n in names])
+    hi = np.array([limits[n][1] for n in names])
+    zero = np.clip(np.zeros(len(names)), lo, hi)
+    closing = np.where(hi > 0, 0.6 * hi, 0.6 * lo)
+    closing = np.clip(np.where(np.abs(closing) < 1e-9, lo + 0.6 * (hi - lo), closing), lo, hi)
+
+    def tip_positions(q: np.ndarray) -> np.ndarray:
+        frames = chain.forward_kinematics(torch.tensor(q[None]))
+        palm_inv = torch.linalg.inv(frames[urdf.root].get_matrix()[0])
+        return np.stack([(palm_inv @ frames[c[-1]].get_matrix()[0])[:3, 3].numpy() for c in chains])
+
+    open_tips = tip_positions(zero)
+    fingers_axis = open_tips.mean(0)
+    fingers_axis = fingers_axis / (np.linalg.norm(fingers_axis) or 1.0)
+    moved = (tip_positions(np.clip(zero + 0.3 * np.sign(closing - zero), lo, hi)) - open_tips).mean(0)
+    approach = moved - (moved @ fingers_axis) * fingers_axis
+    if np.linalg.norm(approach) < 1e-6:
+        approach = np.cross(fingers_axis, [1.0, 0, 0] if abs(fingers_axis[0]) < 0.9 else [0, 1.0, 0])
+    approach = approach / np.linalg.norm(approach)
+
+    def vec(v: np.ndarray) -> str:
+        return "[" + ", ".join(f"{x:.3f}" if abs(x) > 5e-4 else "0" for x in v) + "]"
+
+    finger_lines = "\n".join(f"  {HUMAN_FINGERS[i]}: [{', '.join(c)}]" for i, c in enumerate(chains))
+    closed = ", ".join(f"{n}: {v:.3f}" for n, v in zip(names, closing))
+    geometry_links = [p.link for p in urdf.primitives]
+    contact_links = list(dict.fromkeys(geometry_links))
+    text = f"""# {name}: drafted by `sdx hands new` from {urdf_file}. Confirm every line marked `# check`.
+format_version: 1
+name: {name}
+side: right        # check
+urdf: {urdf_file}
+palm_link: {urdf.root}
+approach: {vec(approach)}        # check: palm normal, measured from how the fingertips move when closing
+fingers_axis: {vec(fingers_axis)}        # check: mean direction from the palm to the fingertips
+
+presets:
+  open: {{}}          # every joint at 0 (clamped into its limits)
+  closed: {{{closed}}}        # check: 60% of the way to each joint's closing limit
+
+fingers:           # check: which human finger each robot finger stands for
+{finger_lines}
+fingertips: [{', '.join(c[-1] for c in chains)}]
+
+contacts:
+  auto:
+    per_link: 4
+    links: [{', '.join(contact_links)}]
+
+# keypoints: map the 21 human keypoints you can onto (link, xyz) to use human-prior methods.
+friction: 0.8
+"""
+    return text, len(names)
+
+
+def create_hand_plugin(name: str, out_dir: Path, urdf_path: Path | None = None) -> Path:
+    """Write the plugin folder `out_dir/<name>/` and return it. Refuses to overwrite anything."""
+    if not re.fullmatch(r"[a-z][a-z0-9_]*", name):
+        raise UserError(f"hand name {name!r} must start with a letter and use lowercase letters, digits "
+                        "and underscores (e.g. 'my_hand').")
+    root = out_dir / name
+    if root.exists():
+        raise UserError(f"{root} already exists; choose another name or --out directory.")
+    package = f"sdx_hand_{name}"
+    if urdf_path is not None:
+        urdf_path = urdf_path.expanduser().resolve()
+        urdf = read_urdf(urdf_path)  # validates before anything is written
+        urdf_file = urdf_path.name
+        source = f"copied from {urdf_path}"
+    else:
+        urdf_file = f"{name}.urdf"
+        source = "the two-finger example hand written by sdx"
+        urdf = None
+    staging = out_dir / f".{name}.partial"
+    if staging.exists():
+        shutil.rmtree(staging)
+    try:
+        pkg = staging / package
+        pkg.mkdir(parents=True)
+        (staging / "tests").mkdir()
+        if urdf is not None:
+            shutil.copyfile(urdf_path, pkg / urdf_file)
+        else:
+            fingers = "".join(EXAMPLE_FINGER.format(f=f, x=x) for f, x in (("finger_a", 0.02), ("finger_b", -0.02)))
+            (pkg / urdf_file).write_text(EXAMPLE_URDF.format(name=name, fingers=fingers))
+        urdf = read_urdf(pkg / urdf_file)
+        hand_yaml, dof = draft_hand_yaml(name, urdf_file, urdf)
+        (pkg / "hand.yaml").write_text(hand_yaml)
+        (pkg / "__init__.py").write_text(INIT.format(name=name, description=f"{name} hand"))
+        (staging / "pyproject.toml").write_text(PYPROJECT.format(name=name, dash=name.replace("_", "-"),
+                                                                 package=package))
+        (staging / "README.md").write_text(README.format(name=name, package=package, urdf=urdf_file, source=source))
+        (staging / "tests" / f"test_{name}.py").write_text(TEST.format(name=name, package=package, dof=dof))
+        staging.rename(root)
+    finally:
+        if staging.exists():
+            shutil.rmtree(staging)
+    return root

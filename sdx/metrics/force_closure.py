@@ -1,0 +1,441 @@
+"""Exact force-closure quality Q_FC (the Ferrari–Canny Q1), batched.
+
+Definition (DESIGN.md §4). With W the primitive wrenches of a grasp (`sdx.metrics.wrenches`),
+
+    Q_FC = min_{||w|| = 1}  max_{f in cone, ||f||_1 <= 1}  w^T G f  =  min_{||w|| = 1} max(0, max_k w^T g_k),
+
+the distance from the origin to the boundary of conv(W), and 0 when the origin is not strictly
+inside. It is dimensionless (forces per unit normal force, torques per characteristic length).
+
+Algorithm: an expanding-polytope search (EPA, as in GJK/EPA collision codes) run on every grasp
+of the batch at once with numpy. It keeps a simplicial polytope Q = conv(S), S a subset of W,
+starts from a 6-simplex of well spread wrenches, and repeats: take the facet of Q nearest to the
+origin (normal w, offset b), query the support h(w) = max_k w^T g_k; if h(w) - b <= tol stop,
+else add the support point (beneath–beyond: drop the facets it sees, cone the horizon to it).
+Because Q is inside conv(W), b is a lower bound of Q1 and h(w) an upper bound, so the returned
+value is certified: Q1 in [q1, q1 + gap] with gap <= tol (`ForceClosureResult.gap`). At most
+|W| - 7 points are ever added; only the part of the hull near its nearest facet is built, which
+is what makes it fast compared with a full hull. A grasp whose horizon bookkeeping fails the
+consistency check (a numerically near-degenerate hull) is recomputed with scipy's Qhull.
+
+Degenerate grasps return 0 with a reason, never an exception: fewer than 3 contacts (two point
+contacts cannot resist torque about the line through them), wrenches that do not span 6-D
+(coplanar, for example with mu = 0), the origin outside the hull (no force closure), or a hull
+that Qhull rejects.
+
+    >>> result = force_closure_q1(points, normals, mask, friction=0.5)
+    >>> result.q1            # (B,) float64, 0 where there is no force closure
+    >>> result.reason        # (B,) str: "closure", "no_closure", "too_few_contacts", ...
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sdx.metrics.wrenches import DEFAULT_FRICTION, DEFAULT_NUM_EDGES, _as_numpy, primitive_wrenches
+
+GAP_TOLERANCE = 1e-9
+"""Stop when the support in the nearest facet's normal exceeds its offset by at most this (units of Q1)."""
+VISIBILITY_TOLERANCE = 1e-11
+"""A point sees a facet when it lies more than this beyond the facet's hyperplane (units of W)."""
+RANK_TOLERANCE = 1e-9
+"""Relative spread below which the wrenches are taken not to span 6-D."""
+MIN_CONTACTS = 3
+"""Fewest point contacts with friction that can be in force closure."""
+
+REASONS = ("closure", "no_closure", "too_few_contacts", "degenerate_wrenches", "qhull_rejected")
+"""Values of `ForceClosureResult.reason`."""
+
+# For a 6-vertex facet row, the positions that remain when position q is dropped, and the
+# four that remain when positions q and r are dropped.
+_OTHER_POSITIONS = np.array([[j for j in range(6) if j != q] for q in range(6)])
+_OTHER_TWO = np.array([[[j for j in range(6) if j not in (q, r)] if q != r else [0, 0, 0, 0]
+                        for r in range(6)] for q in range(6)])
+
+
+@dataclass(frozen=True)
+class ForceClosureResult:
+    """Per-grasp Q1 with its certificate and the reason for a zero."""
+
+    q1: np.ndarray
+    """(B,) float64 Ferrari–Canny Q1 (dimensionless); 0 without force closure."""
+    gap: np.ndarray
+    """(B,) float64 certified bound: the exact Q1 lies in [q1, q1 + gap]."""
+    reason: np.ndarray
+    """(B,) str, one of REASONS."""
+    iterations: np.ndarray
+    """(B,) int, points the expanding-polytope search added (-1 where it did not run)."""
+
+    @property
+    def closure(self) -> np.ndarray:
+        """(B,) bool, force closure: Q1 > 0."""
+        return self.q1 > 0
+
+
+def force_closure_q1(
+    points,
+    normals,
+    mask=None,
+    friction: float = DEFAULT_FRICTION,
+    num_edges: int = DEFAULT_NUM_EDGES,
+    torque_origin=None,
+) -> ForceClosureResult:
+    """Ferrari–Canny Q1 of a batch of grasps given by their contacts.
+
+    Args:
+        points: (B, C, 3) contact points (m).
+        normals: (B, C, 3) outward object normals at the contacts (forces push along -n).
+        mask: (B, C) bool, True for real contacts; None = all real.
+        friction: friction coefficient mu; DESIGN.md default 0.5.
+        num_edges: friction-cone edges; DESIGN.md: 8.
+        torque_origin: (B, 3) torque reference (m); None = contact centroid.
+
+    Returns:
+        ForceClosureResult with q1 (B,), its certified gap, the reason and the iteration count.
+    """
+    points = _as_numpy(points)
+    batch, count = points.shape[:2]
+    mask = np.ones((batch, count), dtype=bool) if mask is None else _as_numpy(mask).astype(bool)
+    wrenches, valid = primitive_wrenches(points, normals, mask, friction, num_edges, torque_origin)
+    result = q1_from_wrenches(wrenches, valid)
+    few = mask.sum(1) < MIN_CONTACTS
+    if few.any():
+        reason = result.reason.copy()
+        reason[few] = "too_few_contacts"
+        q1 = np.where(few, 0.0, result.q1)
+        gap = np.where(few, 0.0, result.gap)
+        result = ForceClosureResult(q1=q1, gap=gap, reason=reason, iterations=result.iterations)
+    return result
+
+
+def q1_from_wrenches(wrenches, valid=None, tolerance: float = GAP_TOLERANCE) -> ForceClosureResult:
+    """Q1 = distance from the origin to the boundary of conv(wrenches), 0 if it is not inside.
+
+    Args:
+        wrenches: (B, K, 6) primitive wrenches.
+        valid: (B, K) bool, which rows are real; None = all.
+        tolerance: certified gap at which the search stops (units of the wrenches).
+
+    Returns:
+        ForceClosureResult; `reason` is "too_few_contacts" only when no row is valid.
+    """
+    wrenches = _as_numpy(wrenches)
+    batch, count, dim = wrenches.shape
+    if dim != 6:
+        raise ValueError(f"wrenches must be (B, K, 6), got {wrenches.shape}")
+    valid = np.ones((batch, count), dtype=bool) if valid is None else np.asarray(valid, dtype=bool)
+    q1 = np.zeros(batch)
+    gap = np.zeros(batch)
+    reason = np.full(batch, "no_closure", dtype="<U20")
+    iterations = np.full(batch, -1, dtype=np.int64)
+
+    empty = ~valid.any(1)
+    reason[empty] = "too_few_contacts"
+    # Padding rows become copies of a real wrench: a duplicate never changes the hull.
+    first_valid = np.argmax(valid, axis=1)
+    filled = np.where(valid[..., None], wrenches, wrenches[np.arange(batch), first_valid][:, None])
+
+    todo = np.nonzero(~empty)[0]
+    if len(todo):
+        simplex, spans = _initial_simplex(filled[todo])
+        reason[todo[~spans]] = "degenerate_wrenches"
+        run = todo[spans]
+        if len(run):
+            sub_q1, sub_gap, sub_reason, sub_iter = _expanding_polytope(filled[run], simplex[spans], tolerance)
+            q1[run], gap[run], reason[run], iterations[run] = sub_q1, sub_gap, sub_reason, sub_iter
+    return ForceClosureResult(q1=q1, gap=gap, reason=reason, iterations=iterations)
+
+
+def _initial_simplex(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Seven well spread wrenches per grasp (greedy farthest from the affine hull so far).
+
+    points (B, K, 6) -> vertex ids (B, 7) and spans (B,) bool: False where the wrenches lie in
+    a lower-dimensional flat (then the hull has no interior and Q1 = 0).
+    """
+    batch = points.shape[0]
+    rows = np.arange(batch)
+    scale = np.maximum(np.abs(points).max(axis=(1, 2)), 1e-300)
+    centre = points.mean(1, keepdims=True)
+    first = np.argmax(np.linalg.norm(points - centre, axis=-1), axis=1)
+    ids = [first]
+    residual = points - points[rows, first][:, None]
+    spans = np.ones(batch, dtype=bool)
+    for _ in range(6):
+        length = np.linalg.norm(residual, axis=-1)  # (B, K)
+        nxt = np.argmax(length, axis=1)
+        best = length[rows, nxt]
+        spans &= best > RANK_TOLERANCE * scale
+        direction = residual[rows, nxt] / np.maximum(best, 1e-300)[:, None]
+        residual = residual - np.einsum("bk,bd->bkd", np.einsum("bkd,bd->bk", residual, direction), direction)
+        ids.append(nxt)
+    return np.stack(ids, axis=1), spans
+
+
+def _simplex_facets(points: np.ndarray, simplex: np.ndarray):
+    """The 7 facets of each grasp's initial simplex as flat facet-table rows.
+
+    Facet rows hold vertex *labels* (0-6 for the simplex, then one per added point in order),
+    so a row is always sorted; `labelled` (B, K, 6) maps labels back to coordinates.
+    """
+    batch, count, _ = points.shape
+    rows = np.arange(batch)
+    vertices = points[rows[:, None], simplex]  # (B, 7, 6)
+    edges = vertices[:, 1:] - vertices[:, :1]  # rows e_k = v_k - v_0
+    dual = np.linalg.inv(edges)  # column k is orthogonal to every e_i, i != k
+    normals = np.empty((batch, 7, 6))
+    normals[:, 0] = dual.sum(axis=2)  # facet without v_0
+    normals[:, 1:] = -np.swapaxes(dual, 1, 2)  # facet without v_k, pointing away from v_k
+    normals /= np.linalg.norm(normals, axis=-1, keepdims=True)
+    # Facet j omits label j; it contains label (j + 1) % 7.
+    offsets = np.einsum("bfd,bfd->bf", normals, vertices[:, (np.arange(7) + 1) % 7])
+    others = np.array([[i for i in range(7) if i != j] for j in range(7)])  # (7, 6)
+    # Across the ridge without label i lies the facet that omits i.
+    facet_neighbours = others[None] + 7 * rows[:, None, None]
+    labelled = np.zeros((batch, count, 6))
+    labelled[:, :7] = vertices
+    grasp = np.repeat(rows, 7)
+    facet_vertices = np.broadcast_to(others, (batch, 7, 6)).reshape(-1, 6).copy()
+    return (grasp, facet_vertices, facet_neighbours.reshape(-1, 6),
+            normals.reshape(-1, 6), offsets.reshape(-1), labelled)
+
+
+def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: float):
+    """Run the batched expanding-polytope search; see the module docstring.
+
+    points (B, K, 6), simplex (B, 7) -> q1 (B,), gap (B,), reason (B,), iterations (B,).
+    """
+    batch, count, _ = points.shape
+    scale = np.maximum(np.linalg.norm(points, axis=-1).max(1), 1e-300)  # (B,)
+    interior = points[np.arange(batch)[:, None], simplex].mean(1)  # stays inside Q as it grows
+    q1 = np.zeros(batch)
+    gap = np.zeros(batch)
+    reason = np.full(batch, "no_closure", dtype="<U20")
+    iterations = np.zeros(batch, dtype=np.int64)
+    failed = np.zeros(batch, dtype=bool)
+    key_base = np.int64(count)
+    if float(batch) * float(count) ** 4 >= 2.0**62:
+        raise ValueError("too many wrenches per grasp for the facet keys; split the batch")
+    grasp_factor = key_base**4
+    powers = key_base ** np.arange(3, -1, -1, dtype=np.int64)
+
+    grasp, vertices, neighbours, normals, offsets, labelled = _simplex_facets(points, simplex)
+    labels = np.full(batch, 7, dtype=np.int64)  # next free label per grasp
+    active = np.ones(batch, dtype=bool)
+
+    while len(grasp):
+        # 1. Nearest facet of every unfinished grasp.
+        nearest = np.full(batch, np.inf)
+        np.minimum.at(nearest, grasp, offsets)
+        seed = np.full(batch, -1, dtype=np.int64)
+        is_nearest = offsets == nearest[grasp]
+        seed[grasp[is_nearest]] = np.nonzero(is_nearest)[0]
+        current = np.nonzero(seed >= 0)[0]
+        direction = normals[seed[current]]
+        offset = offsets[seed[current]]
+        support_values = np.einsum("akd,ad->ak", points[current], direction)
+        support = np.argmax(support_values, axis=1)
+        height = support_values[np.arange(len(current)), support]
+
+        # 2. Finished grasps: the nearest facet is tight, or the origin is outside conv(W).
+        tol = tolerance * scale[current]
+        done = (height - offset <= tol) | (height <= tol)
+        closed = done & (offset > tol) & (height > tol)
+        if closed.any():
+            # The certificate needs the final facet's plane through its own six vertices.
+            tight = current[closed]
+            corners = labelled[tight[:, None], vertices[seed[tight]]]
+            residual = np.abs(np.einsum("hvd,hd->hv", corners, normals[seed[tight]])
+                              - offsets[seed[tight]][:, None]).max(1)
+            failed[tight[residual > 1e3 * tolerance * scale[tight]]] = True
+        finished = current[done]
+        q1[finished] = np.where(closed[done], offset[done], 0.0)
+        gap[finished] = np.where(closed[done], height[done] - offset[done], 0.0)
+        reason[current[closed]] = "closure"
+        active[finished] = False
+
+        grow = current[~done]
+        apex_point = np.zeros((batch, 6))
+        apex_point[grow] = points[grow, support[~done]]
+        apex_label = labels.copy()
+        labelled[grow, labels[grow]] = apex_point[grow]
+        labels[grow] += 1
+        iterations[grow] += 1
+        grasp, vertices, neighbours, normals, offsets = _keep_facets(
+            active[grasp], grasp, vertices, neighbours, normals, offsets)
+        if not len(grasp):
+            break
+
+        # 3. Facets the new point sees, and their horizon ridges.
+        seen = np.einsum("fd,fd->f", normals, apex_point[grasp]) - offsets  # distance beyond
+        visible = seen > VISIBILITY_TOLERANCE * scale[grasp]
+        seen_facets = np.nonzero(visible)[0]
+        horizon = ~visible[neighbours[seen_facets]]  # (V, 6)
+        seen_local, horizon_slot = np.nonzero(horizon)
+        horizon_facet = seen_facets[seen_local]
+        outside = neighbours[horizon_facet, horizon_slot]  # the unseen facet across each ridge
+        horizon_grasp = grasp[horizon_facet]
+        h_count = len(horizon_facet)
+        kept = ~visible
+        kept_count = len(grasp) - len(seen_facets)
+        new_index = kept_count + np.arange(h_count)
+        local_new = np.full(horizon.shape, -1, dtype=np.int64)  # (V, 6) -> index of its new facet
+        local_new[seen_local, horizon_slot] = new_index
+
+        # 4. New facets: the horizon ridge plus the new point, which has the largest label, so
+        # the row stays sorted with the new point last (slot 5).
+        old_rows = vertices[horizon_facet]
+        keep_slots = _OTHER_POSITIONS[horizon_slot]  # (H, 5) old slots kept, in order
+        new_vertices = np.empty((h_count, 6), dtype=np.int64)
+        new_vertices[:, :5] = np.take_along_axis(old_rows, keep_slots, axis=1)
+        new_vertices[:, 5] = apex_label[horizon_grasp]
+        # Rotating the seen facet's hyperplane about the ridge until it meets the new point:
+        # its normal is a combination of the two facets' normals that share the ridge.
+        a_seen = seen[horizon_facet]
+        a_outside = seen[outside]
+        new_normals = a_seen[:, None] * normals[outside] - a_outside[:, None] * normals[horizon_facet]
+        new_offsets = a_seen * offsets[outside] - a_outside * offsets[horizon_facet]
+        length = np.sqrt(np.einsum("hd,hd->h", new_normals, new_normals))
+        new_normals /= np.maximum(length, 1e-300)[:, None]
+        new_offsets /= np.maximum(length, 1e-300)
+        # Cancellation in the combination (nearly coplanar facets) or a wrong orientation:
+        # recompute those planes from their vertices.
+        cancelled = length <= 1e-4 * (np.abs(a_seen) + np.abs(a_outside))
+        wrong_side = ~(np.einsum("hd,hd->h", new_normals, interior[horizon_grasp]) < new_offsets)
+        redo = np.nonzero(cancelled | wrong_side)[0]
+        bad = np.zeros(batch, dtype=bool)
+        if len(redo):
+            bad_plane = _refit_planes(labelled, horizon_grasp, new_vertices, new_normals, new_offsets,
+                                      interior, scale, redo)
+            bad[horizon_grasp[bad_plane]] = True
+
+        # 5. Neighbours among the new facets: two share each ridge through the new point. The
+        # ridge opposite new slot j drops old slot o = keep_slots[:, j]; when the seen facet's
+        # ridge o is a horizon ridge too, the partner is that ridge's new facet.
+        new_neighbours = np.empty((h_count, 6), dtype=np.int64)
+        partner = local_new[seen_local[:, None], keep_slots]  # (H, 5)
+        new_neighbours[:, :5] = partner
+        far_facet, far_slot = np.nonzero(partner < 0)
+        if len(far_facet):
+            dropped = keep_slots[far_facet, far_slot]
+            rest = _OTHER_TWO[horizon_slot[far_facet], dropped]  # (N, 4) old slots of the sub-ridge
+            keys = horizon_grasp[far_facet] * grasp_factor + np.take_along_axis(
+                old_rows[far_facet], rest, axis=1) @ powers
+            sort = np.argsort(keys)
+            sorted_keys = keys[sort]
+            paired = len(sort) % 2 == 0 and np.array_equal(sorted_keys[0::2], sorted_keys[1::2])
+            if paired and len(sort) > 2:
+                paired = not np.any(sorted_keys[2::2] == sorted_keys[1:-1:2])
+            if paired:
+                first, second = sort[0::2], sort[1::2]
+                new_neighbours[far_facet[first], far_slot[first]] = new_index[far_facet[second]]
+                new_neighbours[far_facet[second], far_slot[second]] = new_index[far_facet[first]]
+            else:
+                bad |= _unpaired_grasps(sorted_keys, grasp_factor, batch)
+
+        # 6. Assemble the new facet table: unseen old facets, then the new ones.
+        remap = np.cumsum(kept) - 1
+        old_neighbours = neighbours[kept]
+        old_neighbours = remap[old_neighbours]
+        # The unseen facet across each horizon ridge now borders the new facet there.
+        slot_in_outside = np.argmax(neighbours[outside] == horizon_facet[:, None], axis=1)
+        old_neighbours[remap[outside], slot_in_outside] = new_index
+        new_neighbours[:, 5] = remap[outside]
+        grasp = np.concatenate([grasp[kept], horizon_grasp])
+        vertices = np.concatenate([vertices[kept], new_vertices])
+        neighbours = np.concatenate([old_neighbours, new_neighbours])
+        normals = np.concatenate([normals[kept], new_normals])
+        offsets = np.concatenate([offsets[kept], new_offsets])
+        if bad.any():
+            failed |= bad
+            active[bad] = False
+            grasp, vertices, neighbours, normals, offsets = _keep_facets(
+                ~bad[grasp], grasp, vertices, neighbours, normals, offsets)
+
+    if failed.any():
+        rows = np.nonzero(failed)[0]
+        q1[rows], gap[rows], reason[rows] = _qhull_q1(points[rows])
+        iterations[rows] = -1
+    return q1, gap, reason, iterations
+
+
+def _keep_facets(keep, grasp, vertices, neighbours, normals, offsets):
+    """Drop facets (all facets of a grasp at once, so neighbour links stay inside the table)."""
+    if keep.all():
+        return grasp, vertices, neighbours, normals, offsets
+    remap = np.cumsum(keep) - 1
+    return grasp[keep], vertices[keep], remap[neighbours[keep]], normals[keep], offsets[keep]
+
+
+def _refit_planes(labelled, grasp, vertices, normals, offsets, interior, scale, rows) -> np.ndarray:
+    """Refit the planes of facets `rows` from their six vertices (in place); flag degenerate ones.
+
+    Returns (H,) bool, True where a facet's vertices are (nearly) affinely dependent, so it has
+    no reliable plane and the grasp goes to the Qhull fallback.
+    """
+    corners = labelled[grasp[rows][:, None], vertices[rows]]  # (N, 6, 6)
+    diffs = corners[:, 1:] - corners[:, :1]
+    _, singular, vh = np.linalg.svd(diffs, full_matrices=True)
+    normal = vh[:, -1]
+    offset = np.einsum("hd,hd->h", normal, corners[:, 0])
+    flip = np.einsum("hd,hd->h", normal, interior[grasp[rows]]) > offset
+    normal[flip] *= -1
+    offset[flip] *= -1
+    normals[rows] = normal
+    offsets[rows] = offset
+    bad = np.zeros(len(grasp), dtype=bool)
+    bad[rows] = singular[:, -1] <= 1e-12 * scale[grasp[rows]]
+    return bad
+
+
+def _unpaired_grasps(sorted_keys: np.ndarray, grasp_factor: np.int64, batch: int) -> np.ndarray:
+    """Grasps whose new ridges do not pair up exactly two by two (an inconsistent horizon)."""
+    change = np.nonzero(np.diff(sorted_keys))[0] + 1
+    starts = np.concatenate([[0], change])
+    lengths = np.diff(np.concatenate([starts, [len(sorted_keys)]]))
+    bad = np.zeros(batch, dtype=bool)
+    bad[(sorted_keys[starts[lengths != 2]] // grasp_factor)] = True
+    return bad
+
+
+def _qhull_q1(points: np.ndarray):
+    """Q1 from a full Qhull hull, one grasp at a time: the fallback for near-degenerate hulls.
+
+    points (N, K, 6) -> q1 (N,), gap (N,), reason (N,).
+    """
+    from scipy.spatial import ConvexHull, QhullError
+
+    q1 = np.zeros(len(points))
+    reason = np.full(len(points), "no_closure", dtype="<U20")
+    for i, grasp_points in enumerate(points):
+        try:
+            hull = ConvexHull(grasp_points)
+        except (QhullError, ValueError):
+            reason[i] = "qhull_rejected"
+            continue
+        distance = -hull.equations[:, -1]  # equations: n.x + c <= 0 inside, |n| = 1
+        nearest = float(distance.min())
+        if nearest > 0:
+            q1[i] = nearest
+            reason[i] = "closure"
+    return q1, np.zeros(len(points)), reason
+
+
+def q1_qhull(points, normals, mask=None, friction: float = DEFAULT_FRICTION,
+             num_edges: int = DEFAULT_NUM_EDGES, torque_origin=None) -> np.ndarray:
+    """Reference Q1 through scipy's Qhull (slow: one full 6-D hull per grasp), (B,) float64.
+
+    Same arguments as `force_closure_q1`; kept as an independent check of the fast search.
+    """
+    points = _as_numpy(points)
+    batch, count = points.shape[:2]
+    mask = np.ones((batch, count), dtype=bool) if mask is None else _as_numpy(mask).astype(bool)
+    wrenches, valid = primitive_wrenches(points, normals, mask, friction, num_edges, torque_origin)
+    out = np.zeros(batch)
+    for i in range(batch):
+        if mask[i].sum() < MIN_CONTACTS:
+            continue
+        q1, _, _ = _qhull_q1(wrenches[i][valid[i]][None])
+        out[i] = q1[0]
+    return out
