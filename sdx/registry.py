@@ -66,7 +66,7 @@ def find_plugins(group: str) -> dict[str, list[PluginRecord]]:
         seen.add((ep.name, dist_name))
         record = PluginRecord(group, ep.name, ep.value, dist_name, version)
         by_name.setdefault(ep.name, []).append(record)
-    return dict(sorted(by_name.items()))
+    return {name: sorted(records, key=lambda r: r.distribution) for name, records in sorted(by_name.items())}
 
 
 def load_record(record: PluginRecord) -> Any:

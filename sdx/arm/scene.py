@@ -72,7 +72,8 @@ def mount_transform(
 
     A hand that declares `mount` (its hand.yaml `mount`, given here as a (4, 4) matrix) uses it.
     Otherwise the default: the palm origin on the flange face, the fingers extending along the
-    flange axis (+z of tool0) and the palm facing +x of tool0. A real adapter plate adds an offset
+    flange axis (+z of tool0) and the palm facing +x of tool0 (for a gripper whose palm faces along
+    its fingers, the palm x-ish axis goes to tool x). A real adapter plate adds an offset
     along z; declare it in hand.yaml to have IK account for it.
     """
     if mount is not None:
@@ -83,7 +84,9 @@ def mount_transform(
     fingers, facing = _unit(fingers_axis, "fingers_axis"), _unit(approach, "approach")
     facing = facing - fingers * float(facing @ fingers)
     if np.linalg.norm(facing) < 1e-6:
-        raise ConfigError("hand approach and fingers_axis must not be parallel")
+        # A gripper whose palm faces where its fingers point: any perpendicular will do.
+        helper = np.eye(3)[int(np.argmin(np.abs(fingers)))]
+        facing = helper - fingers * float(helper @ fingers)
     facing /= np.linalg.norm(facing)
     # Columns: the tool's x (palm facing), y, z (fingers) axes written in the palm frame.
     palm_axes = np.stack([facing, np.cross(fingers, facing), fingers], 1)

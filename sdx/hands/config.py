@@ -174,7 +174,10 @@ def load_hand_config(path: str | Path) -> HandConfig:
     try:
         raw = yaml.safe_load(path.read_text())
     except yaml.YAMLError as error:
-        raise ConfigError(f"{path} is not valid YAML ({error}); fix the syntax.") from error
+        mark = getattr(error, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark is not None else ""
+        problem = getattr(error, "problem", None) or "syntax error"
+        raise ConfigError(f"{path} is not valid YAML ({problem}{where}); fix the syntax.") from error
     r = _Reader(path)
     raw = r.mapping(raw, "(top level)", TOP_KEYS)
     for key in REQUIRED_KEYS:

@@ -229,7 +229,10 @@ class Hand:
         return torch.cat(out, dim=-1)
 
     def self_penetration(self, state: HandState) -> torch.Tensor:
-        """(B,) deepest penetration (m, ≥ 0) of any link's surface samples into a non-adjacent link's primitives."""
+        """(B,) deepest penetration (m, ≥ 0) of any link's surface samples into a non-adjacent link's primitives.
+
+        Sample-based: it can under-read by up to about `surface_spacing` / 2 at sharp overlaps.
+        """
         dist = self._primitive_distances(state, state.surface_points)  # (B, S, P)
         dist = dist.masked_fill(~self._self_collision_mask, float("inf"))
         return (-dist.min(dim=-1).values).clamp(min=0).max(dim=-1).values

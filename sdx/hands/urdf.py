@@ -6,6 +6,7 @@ Parsing goes through yourdfpy; every failure becomes a `ConfigError` naming the 
 from __future__ import annotations
 
 import math
+from xml.etree import ElementTree
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -97,6 +98,11 @@ def read_urdf(path: Path) -> UrdfModel:
     if not path.is_file():
         raise ConfigError(f"URDF {path} does not exist; check the `urdf` key of the hand.yaml.")
     text = path.read_text()
+    try:
+        # yourdfpy recovers from broken XML; sdx refuses it instead.
+        ElementTree.fromstring(text)
+    except ElementTree.ParseError as error:
+        raise ConfigError(f"URDF {path} could not be parsed ({error}); fix the XML.") from error
     try:
         urdf = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False,
                                   build_collision_scene_graph=False, load_collision_meshes=False)

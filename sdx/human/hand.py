@@ -104,6 +104,10 @@ SEGMENT_RADII = {
 """Soft-tissue radius (m) around each segment's axis (own estimate from adult finger widths of
 14–24 mm). Keypoints lie on the axes, so a keypoint this far from a surface is touching it."""
 
+PALM_RADIUS = 0.014
+"""Half the thickness (m) of an adult palm at the metacarpals (own estimate, ~28 mm thick): the
+palmar skin lies this far from the plane of the wrist and MCP keypoints."""
+
 TISSUE_COMPRESSION = 0.4
 """Share of two touching segments' summed radii that soft tissue may give before the overlap
 counts as self-intersection (fingers pressed together deform; bones never pass)."""
@@ -280,6 +284,42 @@ class HumanHand:
     def segment_radii(self, dtype: torch.dtype = torch.float32) -> torch.Tensor:
         """(5, 3) soft-tissue radius (m) of each finger's three segments."""
         return self._radii.to(dtype)
+
+    def collision_spheres(self, keypoints: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Spheres that cover the hand's soft tissue, for contact and penetration tests.
+
+        keypoints (B, 21, 3) -> centres (B, S, 3), radii (S,) m, and owner (S,): 0–4 for the
+        fingers (thumb first), 5 for the palm. Each finger segment gets spheres at 0, 1/3 and 2/3 of
+        its length (the distal one also ends one radius short of the tip keypoint, which is on the
+        skin); the palm gets a 3 × 3 grid spanning the wrist and the MCP row.
+        """
+        radii_table = self._constants(keypoints.dtype, keypoints.device)["radii"]
+        centres, radii, owner = [], [], []
+        for f in range(5):
+            chain = [1 + 4 * f + s for s in range(4)]
+            for s in range(3):
+                a, b = keypoints[:, chain[s]], keypoints[:, chain[s + 1]]
+                r = radii_table[f, s]
+                fractions = (0.0, 1 / 3, 2 / 3, 1.0) if s == 2 else (0.0, 1 / 3, 2 / 3)
+                for t in fractions:
+                    if s == 2 and t == 1.0:
+                        centres.append(b - torch.nn.functional.normalize(b - a, dim=-1) * r)
+                    else:
+                        centres.append(a + (b - a) * t)
+                    radii.append(r)
+                    owner.append(f)
+        wrist, index_mcp, little_mcp = keypoints[:, 0], keypoints[:, 5], keypoints[:, 17]
+        for u in (0.25, 0.5, 0.8):
+            for v in (0.15, 0.5, 0.85):
+                row = wrist + (index_mcp - wrist) * u * (1 - v) + (little_mcp - wrist) * u * v
+                centres.append(row)
+                radii.append(torch.as_tensor(PALM_RADIUS, dtype=keypoints.dtype, device=keypoints.device))
+                owner.append(5)
+        return (
+            torch.stack(centres, dim=1),
+            torch.stack([torch.as_tensor(r) for r in radii]).to(keypoints),
+            torch.tensor(owner, device=keypoints.device),
+        )
 
     # -- checks ----------------------------------------------------------------------------------
     def plausibility(

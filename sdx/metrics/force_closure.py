@@ -48,11 +48,9 @@ MIN_CONTACTS = 3
 REASONS = ("closure", "no_closure", "too_few_contacts", "degenerate_wrenches", "qhull_rejected")
 """Values of `ForceClosureResult.reason`."""
 
-# For a 6-vertex facet row, the positions that remain when position q is dropped, and the
-# four that remain when positions q and r are dropped.
+# For a 6-vertex facet row, the positions that remain when position q is dropped; its first
+# five rows, first four columns, do the same for a 5-vertex ridge.
 _OTHER_POSITIONS = np.array([[j for j in range(6) if j != q] for q in range(6)])
-_OTHER_TWO = np.array([[[j for j in range(6) if j not in (q, r)] if q != r else [0, 0, 0, 0]
-                        for r in range(6)] for q in range(6)])
 
 
 @dataclass(frozen=True)
@@ -158,17 +156,19 @@ def _initial_simplex(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     rows = np.arange(batch)
     scale = np.maximum(np.abs(points).max(axis=(1, 2)), 1e-300)
     centre = points.mean(1, keepdims=True)
-    first = np.argmax(np.linalg.norm(points - centre, axis=-1), axis=1)
+    first = np.argmax(((points - centre) ** 2).sum(-1), axis=1)
     ids = [first]
     residual = points - points[rows, first][:, None]
+    squared = (residual**2).sum(-1)  # (B, K) squared distance to the affine hull so far
     spans = np.ones(batch, dtype=bool)
     for _ in range(6):
-        length = np.linalg.norm(residual, axis=-1)  # (B, K)
-        nxt = np.argmax(length, axis=1)
-        best = length[rows, nxt]
+        nxt = np.argmax(squared, axis=1)
+        best = np.sqrt(np.maximum(squared[rows, nxt], 0.0))
         spans &= best > RANK_TOLERANCE * scale
         direction = residual[rows, nxt] / np.maximum(best, 1e-300)[:, None]
-        residual = residual - np.einsum("bk,bd->bkd", np.einsum("bkd,bd->bk", residual, direction), direction)
+        along = np.einsum("bkd,bd->bk", residual, direction)
+        residual -= along[..., None] * direction[:, None]
+        squared -= along**2
         ids.append(nxt)
     return np.stack(ids, axis=1), spans
 
@@ -201,6 +201,70 @@ def _simplex_facets(points: np.ndarray, simplex: np.ndarray):
             normals.reshape(-1, 6), offsets.reshape(-1), labelled)
 
 
+class _FacetTable:
+    """The facets of every grasp's polytope Q in one flat table, rows reused as facets die.
+
+    Row r: `grasp[r]` (the dummy grasp B for a free row), `vertices[r]` six sorted vertex
+    labels, `neighbours[r, j]` the row across the ridge opposite `vertices[r, j]`, and the
+    plane `normals[r] . x = offsets[r]` with Q on the side below. Free rows have offset +inf,
+    so they are never nearest and never seen.
+    """
+
+    def __init__(self, grasp, vertices, neighbours, normals, offsets, batch: int):
+        self.batch = batch
+        self.grasp, self.vertices, self.neighbours = grasp, vertices, neighbours
+        self.normals, self.offsets = normals, offsets
+        self.end = len(grasp)  # rows at or beyond `end` are unused capacity
+        self.free = np.zeros(0, dtype=np.int64)  # free rows below `end`
+
+    def rows_for(self, count: int) -> np.ndarray:
+        """Reserve `count` rows: free rows first, then fresh ones (growing the arrays)."""
+        reuse = self.free[:count]
+        self.free = self.free[count:]
+        fresh = count - len(reuse)
+        if self.end + fresh > len(self.grasp):
+            self._grow(self.end + fresh)
+        rows = np.concatenate([reuse, np.arange(self.end, self.end + fresh)])
+        self.end += fresh
+        return rows
+
+    def release(self, rows: np.ndarray) -> None:
+        self.grasp[rows] = self.batch
+        self.offsets[rows] = np.inf
+        self.free = np.concatenate([self.free, rows])
+
+    def _grow(self, needed: int) -> None:
+        capacity = max(needed, 2 * len(self.grasp))
+        end = self.end
+        self.grasp = _resized(self.grasp, capacity, end, self.batch)
+        self.vertices = _resized(self.vertices, capacity, end, 0)
+        self.neighbours = _resized(self.neighbours, capacity, end, 0)
+        self.normals = _resized(self.normals, capacity, end, 0.0)
+        self.offsets = _resized(self.offsets, capacity, end, np.inf)
+
+    def compact(self) -> None:
+        """Move live rows to the front when free rows are most of the table (links renumbered)."""
+        if len(self.free) * 2 < self.end:
+            return
+        live = np.nonzero(self.grasp[:self.end] < self.batch)[0]
+        remap = np.full(self.end, -1, dtype=np.int64)
+        remap[live] = np.arange(len(live))
+        count = len(live)
+        self.neighbours[:count] = remap[self.neighbours[live]]
+        for name, fill in (("grasp", self.batch), ("vertices", 0), ("normals", 0.0), ("offsets", np.inf)):
+            column = getattr(self, name)
+            column[:count] = column[live]
+            column[count:self.end] = fill
+        self.end = count
+        self.free = np.zeros(0, dtype=np.int64)
+
+
+def _resized(column: np.ndarray, capacity: int, end: int, fill) -> np.ndarray:
+    out = np.full((capacity,) + column.shape[1:], fill, dtype=column.dtype)
+    out[:end] = column[:end]
+    return out
+
+
 def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: float):
     """Run the batched expanding-polytope search; see the module docstring.
 
@@ -208,32 +272,35 @@ def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: floa
     """
     batch, count, _ = points.shape
     scale = np.maximum(np.linalg.norm(points, axis=-1).max(1), 1e-300)  # (B,)
+    scale_ext = np.append(scale, 1.0)  # index `batch` is the free rows' dummy grasp
     interior = points[np.arange(batch)[:, None], simplex].mean(1)  # stays inside Q as it grows
     q1 = np.zeros(batch)
     gap = np.zeros(batch)
     reason = np.full(batch, "no_closure", dtype="<U20")
     iterations = np.zeros(batch, dtype=np.int64)
     failed = np.zeros(batch, dtype=bool)
-    key_base = np.int64(count)
-    if float(batch) * float(count) ** 4 >= 2.0**62:
-        raise ValueError("too many wrenches per grasp for the facet keys; split the batch")
-    grasp_factor = key_base**4
-    powers = key_base ** np.arange(3, -1, -1, dtype=np.int64)
+    keys = _SubRidgeKeys(batch, count)
 
-    grasp, vertices, neighbours, normals, offsets, labelled = _simplex_facets(points, simplex)
+    *table_rows, labelled = _simplex_facets(points, simplex)
+    table = _FacetTable(*table_rows, batch=batch)
+    table._grow(64 * batch)  # typical peak: a few hundred facets per grasp, half of them alive
     labels = np.full(batch, 7, dtype=np.int64)  # next free label per grasp
-    active = np.ones(batch, dtype=bool)
+    apex_point = np.zeros((batch + 1, 6))
+    running = np.ones(batch, dtype=bool)
 
-    while len(grasp):
+    while running.any():
+        end = table.end
+        grasp, offsets = table.grasp[:end], table.offsets[:end]
         # 1. Nearest facet of every unfinished grasp.
-        nearest = np.full(batch, np.inf)
+        nearest = np.full(batch + 1, np.inf)
         np.minimum.at(nearest, grasp, offsets)
-        seed = np.full(batch, -1, dtype=np.int64)
+        seed = np.full(batch + 1, -1, dtype=np.int64)
         is_nearest = offsets == nearest[grasp]
         seed[grasp[is_nearest]] = np.nonzero(is_nearest)[0]
-        current = np.nonzero(seed >= 0)[0]
-        direction = normals[seed[current]]
-        offset = offsets[seed[current]]
+        current = np.nonzero(running)[0]
+        seed_rows = seed[current]
+        direction = table.normals[seed_rows]
+        offset = offsets[seed_rows]
         support_values = np.einsum("akd,ad->ak", points[current], direction)
         support = np.argmax(support_values, axis=1)
         height = support_values[np.arange(len(current)), support]
@@ -244,32 +311,36 @@ def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: floa
         closed = done & (offset > tol) & (height > tol)
         if closed.any():
             # The certificate needs the final facet's plane through its own six vertices.
-            tight = current[closed]
-            corners = labelled[tight[:, None], vertices[seed[tight]]]
-            residual = np.abs(np.einsum("hvd,hd->hv", corners, normals[seed[tight]])
-                              - offsets[seed[tight]][:, None]).max(1)
+            tight, rows = current[closed], seed_rows[closed]
+            corners = labelled[tight[:, None], table.vertices[rows]]
+            residual = np.abs(np.einsum("hvd,hd->hv", corners, table.normals[rows])
+                              - offsets[rows][:, None]).max(1)
             failed[tight[residual > 1e3 * tolerance * scale[tight]]] = True
         finished = current[done]
         q1[finished] = np.where(closed[done], offset[done], 0.0)
         gap[finished] = np.where(closed[done], height[done] - offset[done], 0.0)
         reason[current[closed]] = "closure"
-        active[finished] = False
-
+        running[finished] = False
+        if len(finished):
+            stopped = np.zeros(batch + 1, dtype=bool)
+            stopped[finished] = True
+            table.release(np.nonzero(stopped[grasp])[0])
+            table.compact()
+            end = table.end
+            grasp, offsets = table.grasp[:end], table.offsets[:end]
         grow = current[~done]
-        apex_point = np.zeros((batch, 6))
+        if not len(grow):
+            break
         apex_point[grow] = points[grow, support[~done]]
         apex_label = labels.copy()
         labelled[grow, labels[grow]] = apex_point[grow]
         labels[grow] += 1
         iterations[grow] += 1
-        grasp, vertices, neighbours, normals, offsets = _keep_facets(
-            active[grasp], grasp, vertices, neighbours, normals, offsets)
-        if not len(grasp):
-            break
 
         # 3. Facets the new point sees, and their horizon ridges.
+        normals, neighbours, vertices = table.normals[:end], table.neighbours[:end], table.vertices[:end]
         seen = np.einsum("fd,fd->f", normals, apex_point[grasp]) - offsets  # distance beyond
-        visible = seen > VISIBILITY_TOLERANCE * scale[grasp]
+        visible = seen > VISIBILITY_TOLERANCE * scale_ext[grasp]
         seen_facets = np.nonzero(visible)[0]
         horizon = ~visible[neighbours[seen_facets]]  # (V, 6)
         seen_local, horizon_slot = np.nonzero(horizon)
@@ -277,11 +348,6 @@ def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: floa
         outside = neighbours[horizon_facet, horizon_slot]  # the unseen facet across each ridge
         horizon_grasp = grasp[horizon_facet]
         h_count = len(horizon_facet)
-        kept = ~visible
-        kept_count = len(grasp) - len(seen_facets)
-        new_index = kept_count + np.arange(h_count)
-        local_new = np.full(horizon.shape, -1, dtype=np.int64)  # (V, 6) -> index of its new facet
-        local_new[seen_local, horizon_slot] = new_index
 
         # 4. New facets: the horizon ridge plus the new point, which has the largest label, so
         # the row stays sorted with the new point last (slot 5).
@@ -304,54 +370,51 @@ def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: floa
         cancelled = length <= 1e-4 * (np.abs(a_seen) + np.abs(a_outside))
         wrong_side = ~(np.einsum("hd,hd->h", new_normals, interior[horizon_grasp]) < new_offsets)
         redo = np.nonzero(cancelled | wrong_side)[0]
-        bad = np.zeros(batch, dtype=bool)
+        bad = np.zeros(batch + 1, dtype=bool)
         if len(redo):
             bad_plane = _refit_planes(labelled, horizon_grasp, new_vertices, new_normals, new_offsets,
                                       interior, scale, redo)
             bad[horizon_grasp[bad_plane]] = True
 
         # 5. Neighbours among the new facets: two share each ridge through the new point. The
-        # ridge opposite new slot j drops old slot o = keep_slots[:, j]; when the seen facet's
-        # ridge o is a horizon ridge too, the partner is that ridge's new facet.
+        # ridge opposite new slot j drops old slot keep_slots[:, j]; when the seen facet's ridge
+        # there is a horizon ridge too, the partner is that ridge's new facet.
+        new_rows = np.empty(h_count, dtype=np.int64)
+        local_new = np.full(horizon.shape, -1, dtype=np.int64)  # (V, 6) -> row of its new facet
+        slot_in_outside = np.argmax(neighbours[outside] == horizon_facet[:, None], axis=1)
+        table.release(seen_facets)
+        new_rows[:] = table.rows_for(h_count)
+        local_new[seen_local, horizon_slot] = new_rows
         new_neighbours = np.empty((h_count, 6), dtype=np.int64)
         partner = local_new[seen_local[:, None], keep_slots]  # (H, 5)
         new_neighbours[:, :5] = partner
+        new_neighbours[:, 5] = outside
         far_facet, far_slot = np.nonzero(partner < 0)
         if len(far_facet):
-            dropped = keep_slots[far_facet, far_slot]
-            rest = _OTHER_TWO[horizon_slot[far_facet], dropped]  # (N, 4) old slots of the sub-ridge
-            keys = horizon_grasp[far_facet] * grasp_factor + np.take_along_axis(
-                old_rows[far_facet], rest, axis=1) @ powers
-            sort = np.argsort(keys)
-            sorted_keys = keys[sort]
-            paired = len(sort) % 2 == 0 and np.array_equal(sorted_keys[0::2], sorted_keys[1::2])
+            key = keys(horizon_grasp, new_vertices, far_facet, far_slot)
+            sort = np.argsort(key)
+            sorted_key = key[sort]
+            paired = len(sort) % 2 == 0 and np.array_equal(sorted_key[0::2], sorted_key[1::2])
             if paired and len(sort) > 2:
-                paired = not np.any(sorted_keys[2::2] == sorted_keys[1:-1:2])
+                paired = not np.any(sorted_key[2::2] == sorted_key[1:-1:2])
             if paired:
                 first, second = sort[0::2], sort[1::2]
-                new_neighbours[far_facet[first], far_slot[first]] = new_index[far_facet[second]]
-                new_neighbours[far_facet[second], far_slot[second]] = new_index[far_facet[first]]
+                new_neighbours[far_facet[first], far_slot[first]] = new_rows[far_facet[second]]
+                new_neighbours[far_facet[second], far_slot[second]] = new_rows[far_facet[first]]
             else:
-                bad |= _unpaired_grasps(sorted_keys, grasp_factor, batch)
+                bad[horizon_grasp[far_facet[_unpaired(sorted_key)[np.argsort(sort)]]]] = True
 
-        # 6. Assemble the new facet table: unseen old facets, then the new ones.
-        remap = np.cumsum(kept) - 1
-        old_neighbours = neighbours[kept]
-        old_neighbours = remap[old_neighbours]
-        # The unseen facet across each horizon ridge now borders the new facet there.
-        slot_in_outside = np.argmax(neighbours[outside] == horizon_facet[:, None], axis=1)
-        old_neighbours[remap[outside], slot_in_outside] = new_index
-        new_neighbours[:, 5] = remap[outside]
-        grasp = np.concatenate([grasp[kept], horizon_grasp])
-        vertices = np.concatenate([vertices[kept], new_vertices])
-        neighbours = np.concatenate([old_neighbours, new_neighbours])
-        normals = np.concatenate([normals[kept], new_normals])
-        offsets = np.concatenate([offsets[kept], new_offsets])
-        if bad.any():
-            failed |= bad
-            active[bad] = False
-            grasp, vertices, neighbours, normals, offsets = _keep_facets(
-                ~bad[grasp], grasp, vertices, neighbours, normals, offsets)
+        # 6. Write the new facets; the unseen facet across each horizon ridge now borders them.
+        table.neighbours[outside, slot_in_outside] = new_rows
+        table.grasp[new_rows] = horizon_grasp
+        table.vertices[new_rows] = new_vertices
+        table.neighbours[new_rows] = new_neighbours
+        table.normals[new_rows] = new_normals
+        table.offsets[new_rows] = new_offsets
+        if bad[:batch].any():
+            failed |= bad[:batch]
+            running &= ~bad[:batch]
+            table.release(np.nonzero(bad[table.grasp[:table.end]])[0])
 
     if failed.any():
         rows = np.nonzero(failed)[0]
@@ -360,12 +423,43 @@ def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: floa
     return q1, gap, reason, iterations
 
 
-def _keep_facets(keep, grasp, vertices, neighbours, normals, offsets):
-    """Drop facets (all facets of a grasp at once, so neighbour links stay inside the table)."""
-    if keep.all():
-        return grasp, vertices, neighbours, normals, offsets
-    remap = np.cumsum(keep) - 1
-    return grasp[keep], vertices[keep], remap[neighbours[keep]], normals[keep], offsets[keep]
+class _SubRidgeKeys:
+    """Exact integer keys of (grasp, four vertex labels) for pairing new facets' ridges.
+
+    With few enough labels the key is the grasp id above a bitmask of the labels; otherwise
+    a base-K number of the four sorted labels.
+    """
+
+    def __init__(self, batch: int, count: int):
+        grasp_bits = int(batch).bit_length()
+        self.bitmask = count + grasp_bits <= 62
+        self.count = np.int64(count)
+        if not self.bitmask and float(batch) * float(count) ** 4 >= 2.0**62:
+            raise ValueError("too many wrenches per grasp for the facet keys; split the batch")
+
+    def __call__(self, grasp, ridges, facet, slot) -> np.ndarray:
+        """Keys of the four-label faces `ridges[facet]` minus slot `slot`.
+
+        grasp (H,), ridges (H, >=5) with the horizon ridge's five sorted labels first,
+        facet (N,), slot (N,) in 0..4 -> (N,) int64.
+        """
+        ridges = ridges[:, :5]
+        if self.bitmask:
+            ridge_bits = np.left_shift(np.int64(1), ridges).sum(1) + np.left_shift(grasp, self.count)
+            return ridge_bits[facet] - np.left_shift(np.int64(1), ridges[facet, slot])
+        rest = np.take_along_axis(ridges[facet], _OTHER_POSITIONS[:5, :4][slot], axis=1)
+        key = grasp[facet].astype(np.int64)
+        for j in range(4):
+            key = key * self.count + rest[:, j]
+        return key
+
+
+def _unpaired(sorted_key: np.ndarray) -> np.ndarray:
+    """(N,) bool over sorted keys: True for a key that does not occur exactly twice."""
+    change = np.concatenate([[True], sorted_key[1:] != sorted_key[:-1]])
+    starts = np.nonzero(change)[0]
+    lengths = np.diff(np.append(starts, len(sorted_key)))
+    return np.repeat(lengths != 2, lengths)
 
 
 def _refit_planes(labelled, grasp, vertices, normals, offsets, interior, scale, rows) -> np.ndarray:
@@ -386,16 +480,6 @@ def _refit_planes(labelled, grasp, vertices, normals, offsets, interior, scale, 
     offsets[rows] = offset
     bad = np.zeros(len(grasp), dtype=bool)
     bad[rows] = singular[:, -1] <= 1e-12 * scale[grasp[rows]]
-    return bad
-
-
-def _unpaired_grasps(sorted_keys: np.ndarray, grasp_factor: np.int64, batch: int) -> np.ndarray:
-    """Grasps whose new ridges do not pair up exactly two by two (an inconsistent horizon)."""
-    change = np.nonzero(np.diff(sorted_keys))[0] + 1
-    starts = np.concatenate([[0], change])
-    lengths = np.diff(np.concatenate([starts, [len(sorted_keys)]]))
-    bad = np.zeros(batch, dtype=bool)
-    bad[(sorted_keys[starts[lengths != 2]] // grasp_factor)] = True
     return bad
 
 

@@ -212,102 +212,143 @@ def build_sdf_grid(mesh: trimesh.Trimesh, config: SDFGridConfig) -> SDFGrid:
     )
 
 
+def _node_positions(grid: SDFGrid) -> tuple[np.ndarray, np.ndarray]:
+    """Positions (m, relative to the grid origin) of coarse nodes (nx*ny*nz, 3) and brick
+    nodes (n_bricks*(r+1)^3, 3), in the order of the stored arrays."""
+    shape = grid.coarse_nodes.shape[:3]
+    h = grid.coarse_spacing
+    r = grid.refine_factor
+    coarse = np.stack(np.meshgrid(*[np.arange(n) for n in shape], indexing="ij"), -1)
+    coarse = coarse.reshape(-1, 3) * h
+    cells = np.argwhere(grid.brick_of_cell >= 0)
+    order = grid.brick_of_cell[tuple(cells.T)]
+    cells = cells[np.argsort(order)]
+    local = np.stack(np.meshgrid(*[np.arange(r + 1)] * 3, indexing="ij"), -1).reshape(-1, 3)
+    fine = (cells[:, None, :] * r + local[None]).reshape(-1, 3) * (h / r)
+    return coarse, fine
+
+
 class _GridTensors:
-    """The grid's arrays as torch tensors on one device and dtype, laid out for gathering."""
+    """The grid's arrays as torch tensors on one device and dtype, laid out for gathering.
+
+    Each node stores its first-order model d_i + g_i.(x - x_i) as the plane c_i + g_i.(x - o),
+    o the grid origin, so that blending the corner models is a trilinear interpolation of the
+    four channels (c, g) followed by one dot product with the query point.
+    """
 
     def __init__(self, grid: SDFGrid, device: torch.device, dtype: torch.dtype):
         shape = grid.coarse_nodes.shape[:3]
         r = grid.refine_factor
-        values = np.concatenate(
+        nodes = np.concatenate(
             [grid.coarse_nodes.reshape(-1, 4), grid.brick_nodes.reshape(-1, 4)], axis=0
-        )
-        self.values = torch.as_tensor(values, device=device, dtype=dtype)  # (M, 4)
+        ).astype(np.float64)
+        positions = np.concatenate(_node_positions(grid), axis=0)
+        planes = nodes.copy()
+        planes[:, 0] = nodes[:, 0] - (nodes[:, 1:] * positions).sum(-1)
+        self.planes = torch.as_tensor(planes, device=device, dtype=dtype)  # (M, 4)
         self.brick_of_cell = torch.as_tensor(
             grid.brick_of_cell.reshape(-1), device=device, dtype=torch.int64
         )
         self.origin = torch.as_tensor(grid.origin, device=device, dtype=dtype)
         self.spacing = grid.coarse_spacing
         self.refine_factor = r
-        self.cells = torch.tensor([n - 1 for n in shape], device=device, dtype=dtype)
-        self.cell_strides = torch.tensor(
-            [(shape[1] - 1) * (shape[2] - 1), shape[2] - 1, 1], device=device, dtype=torch.int64
-        )
-        self.coarse_strides = torch.tensor(
-            [shape[1] * shape[2], shape[2], 1], device=device, dtype=torch.int64
-        )
-        self.brick_strides = torch.tensor(
-            [(r + 1) ** 2, r + 1, 1], device=device, dtype=torch.int64
-        )
+        self.upper = torch.tensor([n - 1 - 1e-4 for n in shape], device=device, dtype=dtype)
+        self.cell_strides = [(shape[1] - 1) * (shape[2] - 1), shape[2] - 1, 1]
+        self.coarse_strides = [shape[1] * shape[2], shape[2], 1]
+        self.brick_strides = [(r + 1) ** 2, r + 1, 1]
         self.coarse_count = int(np.prod(shape))
         self.brick_size = (r + 1) ** 3
-        self.corners = torch.as_tensor(_CORNERS, device=device, dtype=torch.int64)  # (8, 3)
-        self.corners_float = self.corners.to(dtype)
 
 
 def _evaluate(tensors: _GridTensors, points: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-    """Distance (P,) and its gradient (P, 3) at points (P, 3); no autograd graph is built."""
+    """Distance (P,) and its gradient (P, 3) at points (P, 3); no autograd graph is built.
+
+    Works on (3, P) and (channels, corners, P) tensors with the point index innermost and
+    contiguous: small trailing dimensions are slow in torch on a CPU.
+    """
     h = tensors.spacing
-    scaled = (points - tensors.origin) / h
-    # Clamp into the grid (a hair inside its far faces so the cell index stays in range).
-    upper = tensors.cells - 1e-4
-    clamped = torch.minimum(torch.clamp(scaled, min=0.0), upper)
-    cell = clamped.floor()
-    frac = clamped - cell
-    cell = cell.long()
-    brick = tensors.brick_of_cell[(cell * tensors.cell_strides).sum(-1)]
+    r = tensors.refine_factor
+    local = (points - tensors.origin).T.contiguous()  # (3, P) metres from the grid origin
+    scaled = local / h
+    clamped = torch.minimum(torch.clamp(scaled, min=0.0), tensors.upper[:, None])
+    cell_float = clamped.floor()
+    frac = clamped - cell_float
+    cell = cell_float.long()
+    cs = tensors.cell_strides
+    brick = tensors.brick_of_cell[cell[0] * cs[0] + cell[1] * cs[1] + cell[2]]
     refined = brick >= 0
 
-    r = tensors.refine_factor
     fine = frac * r
-    fine_cell = fine.floor().clamp(max=r - 1)
-    fine_frac = fine - fine_cell
-    fine_cell = fine_cell.long()
+    fine_cell_float = fine.floor().clamp(max=r - 1)
+    fine_frac = fine - fine_cell_float
+    fine_cell = fine_cell_float.long()
+    bs, ks = tensors.brick_strides, tensors.coarse_strides
     brick_base = (
         tensors.coarse_count
         + brick.clamp(min=0) * tensors.brick_size
-        + (fine_cell * tensors.brick_strides).sum(-1)
+        + fine_cell[0] * bs[0]
+        + fine_cell[1] * bs[1]
+        + fine_cell[2]
     )
-    coarse_base = (cell * tensors.coarse_strides).sum(-1)
+    coarse_base = cell[0] * ks[0] + cell[1] * ks[1] + cell[2]
     base = torch.where(refined, brick_base, coarse_base)
-    strides = torch.where(refined[:, None], tensors.brick_strides, tensors.coarse_strides)
-    t = torch.where(refined[:, None], fine_frac, frac)  # (P, 3) position in the cell, [0, 1]
-    cell_size = torch.where(refined, h / r, h).to(points.dtype)  # (P,)
+    stride_x = torch.where(refined, bs[0], ks[0])
+    stride_y = torch.where(refined, bs[1], ks[1])
+    t = torch.where(refined, fine_frac, frac)  # (3, P) position inside the cell, in [0, 1]
+    inverse_size = torch.where(refined, r / h, 1.0 / h).to(points.dtype)  # (P,) 1 / cell size
 
-    corner_index = base[:, None] + (tensors.corners[None, :, :] * strides[:, None, :]).sum(-1)
-    nodes = tensors.values[corner_index]  # (P, 8, 4)
-    node_distance = nodes[..., 0]
-    node_gradient = nodes[..., 1:]
+    # Corner order: index = 4 ox + 2 oy + oz.
+    base_y = base + stride_y
+    corner_index = torch.stack(
+        [
+            base,
+            base + 1,
+            base_y,
+            base_y + 1,
+            base + stride_x,
+            base + stride_x + 1,
+            base_y + stride_x,
+            base_y + stride_x + 1,
+        ]
+    )  # (8, P)
+    count = points.shape[0]
+    corner = tensors.planes.index_select(0, corner_index.reshape(-1))  # (8 P, 4)
+    corner = corner.reshape(8, count, 4).permute(2, 0, 1).contiguous()  # (4, 8, P)
 
-    # First-order model of each corner, evaluated at the point: d_i + g_i.(x - x_i).
-    offset = (t[:, None, :] - tensors.corners_float) * cell_size[:, None, None]  # (P, 8, 3)
-    model = node_distance + (node_gradient * offset).sum(-1)  # (P, 8)
+    tx, ty, tz = t[0], t[1], t[2]
+    low_z, high_z = corner[:, 0::2], corner[:, 1::2]  # (4, 4, P), corners ordered (ox, oy)
+    slope_z = high_z - low_z
+    along_z = low_z + tz * slope_z
+    low_y, high_y = along_z[:, 0::2], along_z[:, 1::2]  # (4, 2, P), ordered ox
+    slope_y = high_y - low_y
+    along_y = low_y + ty * slope_y
+    slope_x = along_y[:, 1] - along_y[:, 0]  # (4, P)
+    value = along_y[:, 0] + tx * slope_x  # (4, P): blended plane (c, g)
+    # d/dty: slope_y blended along x; d/dtz: slope_z blended along y, then x.
+    d_ty = slope_y[:, 0] + tx * (slope_y[:, 1] - slope_y[:, 0])
+    slope_z_y = slope_z[:, 0::2] + ty * (slope_z[:, 1::2] - slope_z[:, 0::2])  # (4, 2, P)
+    d_tz = slope_z_y[:, 0] + tx * (slope_z_y[:, 1] - slope_z_y[:, 0])
 
-    # Trilinear weights and their derivative along each axis (per unit of t).
-    upper_weight = tensors.corners_float  # (8, 3) 1 where the corner is on the upper face
-    axis_weight = torch.where(upper_weight.bool(), t[:, None, :], 1.0 - t[:, None, :])  # (P,8,3)
-    axis_slope = upper_weight * 2.0 - 1.0  # d(axis_weight)/dt, (8, 3)
-    weight = axis_weight.prod(-1)  # (P, 8)
-    wx, wy, wz = axis_weight.unbind(-1)
-    weight_grad = torch.stack(
-        [axis_slope[:, 0] * wy * wz, wx * axis_slope[:, 1] * wz, wx * wy * axis_slope[:, 2]],
-        dim=-1,
-    ) / cell_size[:, None, None]  # (P, 8, 3) per metre
-
-    distance = (weight * model).sum(-1)
-    gradient = (weight_grad * model[..., None]).sum(1) + (weight[..., None] * node_gradient).sum(1)
+    # distance = c + g . x, with c and g blended; its gradient adds the blend's own slope.
+    blended_gradient = value[1:]  # (3, P)
+    distance = value[0] + (blended_gradient * local).sum(0)
+    gradient = torch.stack(
+        [
+            blended_gradient[k] + (d[0] + (d[1:] * local).sum(0)) * inverse_size
+            for k, d in enumerate((slope_x, d_ty, d_tz))
+        ]
+    )  # (3, P)
 
     # Outside the grid: distance to the grid plus the field at the nearest grid point.
-    outside = (clamped != scaled).any(-1)
+    outside_axis = clamped != scaled
+    outside = outside_axis.any(0)
     if bool(outside.any()):
-        nearest = clamped * h + tensors.origin
-        gap = points - nearest
-        gap_length = gap.norm(dim=-1)
-        along_gap = gap / gap_length.clamp(min=1e-12)[:, None]
-        free_axis = clamped == scaled  # axes along which the nearest grid point moves with x
-        gradient_out = torch.where(free_axis, gradient, 0.0) + along_gap
-        distance = torch.where(outside, distance + gap_length, distance)
-        gradient = torch.where(outside[:, None], gradient_out, gradient)
-    return distance, gradient
+        gap = (scaled - clamped) * h  # (3, P)
+        gap_length = gap.norm(dim=0)
+        along_gap = gap / gap_length.clamp(min=1e-12)
+        gradient = torch.where(outside_axis, 0.0, gradient) + along_gap
+        distance = distance + gap_length
+    return distance, gradient.T
 
 
 class _GridSDFFunction(torch.autograd.Function):
