@@ -1,0 +1,60 @@
+# Allegro Hand v4, right: 16 revolute joints, all actuated, no little finger.
+# Numbers from mani-skill assets/robots/allegro/allegro_hand_right.urdf; how they were used: README.md.
+format_version: 1
+name: allegro
+side: right
+urdf: allegro.urdf
+description: "Allegro Hand v4 (right), 16 actuated joints, four fingers; primitive collisions"
+palm_link: base_link          # the URDF root; origin at the top of the palm, between the knuckles
+approach: [1, 0, 0]           # palm normal: flexion moves the fingertips to +x
+fingers_axis: [0, 0, 1]
+
+presets:
+  # Fingers slightly curled, thumb turned in front of the palm with its pad up toward the
+  # fingertips; about 16 cm between the thumb and first fingertips (the Allegro is large).
+  open: {joint_1.0: 0.3, joint_2.0: 0.3, joint_3.0: 0.3, joint_5.0: 0.3, joint_6.0: 0.3, joint_7.0: 0.3,
+         joint_9.0: 0.3, joint_10.0: 0.3, joint_11.0: 0.3,
+         joint_12.0: 1.2, joint_13.0: 0.6, joint_14.0: 0.4, joint_15.0: 0.3}
+  # Power grasp: fingers curled, thumb opposed until its tip meets the middle fingertip.
+  closed: {joint_1.0: 1.0, joint_2.0: 1.0, joint_3.0: 0.8, joint_5.0: 1.0, joint_6.0: 1.0, joint_7.0: 0.8,
+           joint_9.0: 1.0, joint_10.0: 1.0, joint_11.0: 0.8,
+           joint_12.0: 1.3, joint_13.0: 0.8, joint_14.0: 0.8, joint_15.0: 0.8}
+
+fingers:
+  thumb: [link_12.0, link_13.0, link_14.0, link_15.0, link_15.0_tip]
+  index: [link_0.0, link_1.0, link_2.0, link_3.0, link_3.0_tip]
+  middle: [link_4.0, link_5.0, link_6.0, link_7.0, link_7.0_tip]
+  ring: [link_8.0, link_9.0, link_10.0, link_11.0, link_11.0_tip]
+fingertips: [link_15.0_tip, link_3.0_tip, link_7.0_tip, link_11.0_tip]
+
+contacts:
+  auto:
+    per_link: 5
+    links: [base_link,
+            link_1.0, link_2.0, link_3.0, link_3.0_tip, link_5.0, link_6.0, link_7.0, link_7.0_tip,
+            link_9.0, link_10.0, link_11.0, link_11.0_tip,
+            link_14.0, link_15.0, link_15.0_tip]
+    # The thumb's pad is its links' +x side (joints 14 and 15 flex toward +x); at q = 0
+    # (outside joint_12.0's range) the palm normal would land on the thumb's side.
+    palmar: {link_14.0: [1, 0, 0], link_15.0: [1, 0, 0], link_15.0_tip: [1, 0, 0]}
+
+keypoints:
+  wrist: {link: base_link, xyz: [0, 0, -0.095]}    # the source's `wrist` frame, bottom of the palm
+  thumb_cmc: {link: link_13.0, xyz: [0, 0, 0]}     # joint_13.0, second thumb-base axis
+  thumb_mcp: {link: link_14.0, xyz: [0, 0, 0]}     # joint_14.0
+  thumb_ip: {link: link_15.0, xyz: [0, 0, 0]}      # joint_15.0
+  thumb_tip: {link: link_15.0_tip, xyz: [0, 0, 0]}
+  index_mcp: {link: link_1.0, xyz: [0, 0, 0]}
+  index_pip: {link: link_2.0, xyz: [0, 0, 0]}
+  index_dip: {link: link_3.0, xyz: [0, 0, 0]}
+  index_tip: {link: link_3.0_tip, xyz: [0, 0, 0]}
+  middle_mcp: {link: link_5.0, xyz: [0, 0, 0]}
+  middle_pip: {link: link_6.0, xyz: [0, 0, 0]}
+  middle_dip: {link: link_7.0, xyz: [0, 0, 0]}
+  middle_tip: {link: link_7.0_tip, xyz: [0, 0, 0]}
+  ring_mcp: {link: link_9.0, xyz: [0, 0, 0]}
+  ring_pip: {link: link_10.0, xyz: [0, 0, 0]}
+  ring_dip: {link: link_11.0, xyz: [0, 0, 0]}
+  ring_tip: {link: link_11.0_tip, xyz: [0, 0, 0]}
+
+mass: 0.9548                  # sum of the URDF's link masses
