@@ -182,7 +182,7 @@ class ArmModel:
         position = torch.zeros(batch, 3, dtype=q.dtype, device=q.device)
         rotations, positions, axes = [rotation], [position], []
         index = 0
-        for origin, axis, z_axis in zip(self._origins, self._axes, self._is_z_axis):
+        for origin, axis, z_axis in zip(self._origins, self._axes, self._is_z_axis, strict=False):
             position = position + rotation @ origin[:3, 3]
             rotation = rotation @ origin[:3, :3]
             if axis is not None:

@@ -18,6 +18,7 @@ from sdx.errors import UserError
 COMMAND_MODULES = (
     "plugins",
     "hands",
+    "simulators",
     "bench",
 )
 

@@ -122,6 +122,12 @@ class HandState:
         h = self.hand
         return _rotate(self.link_matrices[:, h._surface_link], h._surface_normal)
 
+    @functools.cached_property
+    def sphere_centers(self) -> torch.Tensor:
+        """(B, K, 3) centres of the hand's collision spheres (see `Hand.sphere_radii`)."""
+        h = self.hand
+        return self._points(h._sphere_link, h._sphere_xyz)
+
     def primitive_poses(self, group: _PrimitiveGroup) -> torch.Tensor:
         """(B, P, 4, 4) world poses of the primitives in `group`."""
         return self.link_matrices[:, group.link_index] @ group.origin
@@ -223,8 +229,9 @@ class Hand:
         """(B, N, 3) -> (B, N, P_total): distance to every primitive, groups concatenated in `self.primitive_groups` order."""
         out = []
         for group in self.primitive_groups:
-            inv = torch.linalg.inv(state.primitive_poses(group))  # (B, P, 4, 4)
-            local = (inv[:, :, None, :3, :3] @ points[:, None, :, :, None]).squeeze(-1) + inv[:, :, None, :3, 3]
+            pose = state.primitive_poses(group)  # (B, P, 4, 4), rigid: inverse is the transpose
+            rel = points[:, None, :, :] - pose[:, :, None, :3, 3]
+            local = rel @ pose[:, :, :3, :3]  # row vectors: (Rᵀ x)ᵀ = xᵀ R
             out.append(group.local_sdf(local).transpose(1, 2))
         return torch.cat(out, dim=-1)
 
@@ -290,6 +297,8 @@ class Hand:
         self._surface_normal = tensor(np.concatenate([n for _, _, n in surface]))
         self._self_collision_mask = self._build_self_collision_mask(surface, ordered)
 
+        self._build_spheres(ordered, link_index, tensor)
+
         contacts = list(cfg.contact_points)
         if cfg.auto_contacts:
             contacts += self._auto_contacts(link_samples)
@@ -312,6 +321,49 @@ class Hand:
         self._keypoint_link = torch.tensor([link_index[link] for link, _ in cfg.keypoints.values()],
                                            dtype=torch.long, device=self.device)
         self._keypoint_xyz = tensor([list(xyz) for _, xyz in cfg.keypoints.values()]).reshape(-1, 3)
+
+    def _build_spheres(self, primitives, link_index, tensor) -> None:
+        """Cover each primitive with spheres, the fast collision model optimizers use (as BODex does).
+
+        A sphere is itself; a cylinder gets spheres of its radius along its axis, at most a
+        radius apart; a box gets spheres of its smallest half-extent over its mid-plane. The
+        cover lies inside the primitive, so sphere penetrations never over-state the exact ones.
+        """
+        links, centres, radii, bodies = [], [], [], []
+        for p in primitives:
+            if p.kind == "sphere":
+                local = np.zeros((1, 3))
+                radius = p.size[0]
+            elif p.kind == "cylinder":
+                radius, half = p.size
+                count = int(np.ceil(2 * half / radius)) + 1
+                local = np.stack([np.zeros(count), np.zeros(count), np.linspace(-half, half, count)], axis=1)
+            else:
+                half = np.asarray(p.size)
+                thin = int(np.argmin(half))
+                radius = float(half[thin])
+                axes = [a for a in range(3) if a != thin]
+                ticks = []
+                for a in axes:
+                    span = half[a] - radius
+                    count = int(np.ceil(2 * span / radius)) + 1 if span > 1e-9 else 1
+                    ticks.append(np.linspace(-span, span, count))
+                u, v = np.meshgrid(*ticks, indexing="ij")
+                local = np.zeros((u.size, 3))
+                local[:, axes[0]], local[:, axes[1]] = u.ravel(), v.ravel()
+            centres.append(local @ p.origin[:3, :3].T + p.origin[:3, 3])
+            links += [link_index[p.link]] * len(local)
+            radii += [radius] * len(local)
+            bodies += [p.link] * len(local)
+        self._sphere_link = torch.tensor(links, dtype=torch.long, device=self.device)
+        self._sphere_xyz = tensor(np.concatenate(centres)) if centres else tensor(np.zeros((0, 3)))
+        self.sphere_radii = tensor(radii)
+        """(K,) radii (m) of the collision spheres."""
+        allowed = self._allowed_link_pairs()
+        mask = np.array([[i < j and (bodies[i], bodies[j]) in allowed for j in range(len(bodies))]
+                         for i in range(len(bodies))], dtype=bool).reshape(len(bodies), len(bodies))
+        self.sphere_pair_mask = torch.tensor(mask, device=self.device)
+        """(K, K) True for sphere pairs i < j on links that may collide (not adjacent)."""
 
     def _zero_link_poses(self) -> dict[str, np.ndarray]:
         """Link poses relative to the palm at q = 0, float64 numpy (for set-up only)."""
@@ -342,12 +394,14 @@ class Hand:
                 contacts.append(ContactPoint(link, tuple(pts[i]), tuple(nrm[i] / np.linalg.norm(nrm[i]))))
         return contacts
 
-    def _build_self_collision_mask(self, surface, ordered) -> torch.Tensor:
-        """(S, P) True where surface sample s may collide with primitive p (their links are not adjacent).
+    def _allowed_link_pairs(self) -> set[tuple[str, str]]:
+        """Ordered and reversed pairs of links that may collide with each other.
 
-        Links joined by fixed joints form one rigid body; two bodies are adjacent when a joint path
-        joins them through bodies that carry no collision geometry.
+        Links joined by fixed joints form one rigid body; two bodies are adjacent (never
+        checked) when a joint path joins them through bodies that carry no collision geometry.
         """
+        if hasattr(self, "_allowed_pairs"):
+            return self._allowed_pairs
         urdf = self.config.urdf
         body = {link: link for link in urdf.links}
 
@@ -367,20 +421,24 @@ class Hand:
                 neighbours.setdefault(a, set()).add(b)
                 neighbours.setdefault(b, set()).add(a)
 
-        def adjacent_bodies(start: str) -> set[str]:
-            seen, frontier, found = {start}, [start], {start}
+        def near(start: str) -> set[str]:
+            seen, frontier = {start}, [start]
             while frontier:
                 for nxt in neighbours.get(frontier.pop(), ()):
-                    if nxt in seen:
-                        continue
-                    seen.add(nxt)
-                    found.add(nxt)
-                    if nxt not in has_geometry:
-                        frontier.append(nxt)
-            return found
+                    if nxt not in seen:
+                        seen.add(nxt)
+                        if nxt not in has_geometry:
+                            frontier.append(nxt)
+            return seen
 
-        sample_bodies = [find(link) for link, p, _ in surface for _ in range(len(p))]
-        prim_bodies = [find(p.link) for p in ordered]
-        near = {b: adjacent_bodies(b) for b in set(sample_bodies)}
-        mask = np.array([[pb not in near[sb] for pb in prim_bodies] for sb in sample_bodies], dtype=bool)
-        return torch.tensor(mask, device=self.device).reshape(len(sample_bodies), len(prim_bodies))
+        geometry_links = sorted({p.link for p in urdf.primitives})
+        self._allowed_pairs = {(a, b) for a in geometry_links for b in geometry_links
+                               if find(b) not in near(find(a))}
+        return self._allowed_pairs
+
+    def _build_self_collision_mask(self, surface, ordered) -> torch.Tensor:
+        """(S, P) True where surface sample s may collide with primitive p (their links may collide)."""
+        allowed = self._allowed_link_pairs()
+        sample_links = [link for link, p, _ in surface for _ in range(len(p))]
+        mask = np.array([[(sl, p.link) in allowed for p in ordered] for sl in sample_links], dtype=bool)
+        return torch.tensor(mask, device=self.device).reshape(len(sample_links), len(ordered))

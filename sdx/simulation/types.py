@@ -7,10 +7,10 @@ settings it was obtained with (friction, mass, timestep, phase durations).
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ElementTree
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
-import xml.etree.ElementTree as ElementTree
 
 import numpy as np
 

@@ -74,7 +74,7 @@ def disturbance_verdict(
     contact_at_end: list[bool],
 ) -> tuple[bool, str]:
     """Verdict over the six directions and a reason naming the first failing one."""
-    for name, displacement, rotation, contact in zip(DIRECTION_NAMES, displacements, rotations, contact_at_end):
+    for name, displacement, rotation, contact in zip(DIRECTION_NAMES, displacements, rotations, contact_at_end, strict=False):
         if protocol.max_displacement is not None and not displacement < protocol.max_displacement:
             return False, f"{protocol.name}: object moved {100 * displacement:.1f} cm >= {100 * protocol.max_displacement:.0f} cm under the {name} disturbance"
         if protocol.max_rotation is not None and not rotation < protocol.max_rotation:

@@ -1,0 +1,127 @@
+"""The SynManDex grounding refiner: make any seed a physically grounded keyframe.
+
+    q* = argmin  w_c C_coll(q) + w_f L_FC(q) + w_r ‖q − q_init‖² + w_d D_contact(q)
+
+over wrist translation, wrist rotation (6D) and actuated joints, batched, by Adam with the
+joints projected onto their limits after every step. C_coll is hand-into-object plus
+object-into-hand penetration plus self-collision; L_FC is DexGraspNet's net-wrench energy at
+the chosen fingertip contacts; D_contact pulls those contacts onto the surface. The contact
+on each finger is the fingertip candidate nearest the object, re-chosen every `reselect` steps.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import torch
+
+from sdx.generation import terms
+from sdx.generation.keyframes import make_keyframes
+from sdx.generation.seeds import Seeds
+from sdx.transforms import homogeneous, matrix_from_6d, matrix_to_6d
+
+
+@dataclass(frozen=True)
+class GroundConfig:
+    steps: int = 300
+    """Adam iterations."""
+    lr_translation: float = 2e-3
+    """m per step (Adam's step size for the wrist position)."""
+    lr_rotation: float = 1e-2
+    """Step size for the 6D rotation entries."""
+    lr_joints: float = 2e-2
+    """rad per step for the actuated joints."""
+    w_contact: float = 100.0
+    """Weight of Σ |sdf| at the chosen contacts (per m)."""
+    w_collision: float = 300.0
+    """Weight of the penetration sums, hand↔object (per m)."""
+    w_self: float = 100.0
+    """Weight of the self-collision sum (per m)."""
+    w_fc: float = 1.0
+    """Weight of the net-wrench force-closure energy."""
+    w_reg: float = 0.05
+    """Weight of ‖q − q_init‖² over actuated joints (rad²) and wrist position (m², ×100)."""
+    reselect: int = 25
+    """Steps between re-choosing each finger's contact candidate."""
+    object_points: int = 256
+    """Object surface samples tested against the hand primitives."""
+
+
+def fingertip_groups(hand) -> list[torch.Tensor]:
+    """Indices of the contact candidates on each fingertip link, one tensor per fingertip."""
+    groups = []
+    for link in hand.config.fingertips:
+        idx = torch.tensor([i for i, l in enumerate(hand.contact_links) if l == link], dtype=torch.long)
+        if len(idx):
+            groups.append(idx)
+    return groups
+
+
+def choose_contacts(points: torch.Tensor, obj, groups: list[torch.Tensor]) -> torch.Tensor:
+    """(B, F) index of the candidate nearest the surface in each fingertip group."""
+    with torch.no_grad():
+        d, _ = obj.sdf(points)
+        chosen = [g[d[:, g].abs().argmin(dim=1)] for g in groups]
+    return torch.stack(chosen, dim=1)
+
+
+def ground(hand, obj, seeds: Seeds, generator: torch.Generator, config: GroundConfig | None = None,
+           **params) -> dict:
+    """Refine `seeds` on `obj`. Returns the grasp wrist (B,4,4), actuated (B,A), keyframes and the
+    final energy terms per candidate."""
+    config = config or GroundConfig(**{k: v for k, v in params.items() if k in GroundConfig.__dataclass_fields__})
+    dtype = hand.dtype
+    wrist0, z0 = seeds.wrist.to(dtype), seeds.actuated.to(dtype)
+    t = wrist0[:, :3, 3].clone().requires_grad_(True)
+    r = matrix_to_6d(wrist0[:, :3, :3]).clone().requires_grad_(True)
+    z = z0.clone().requires_grad_(True)
+    optimizer = torch.optim.Adam([{"params": [t], "lr": config.lr_translation},
+                                  {"params": [r], "lr": config.lr_rotation},
+                                  {"params": [z], "lr": config.lr_joints}])
+    groups = fingertip_groups(hand)
+    idx = torch.randperm(obj.surface_points.shape[0], generator=generator)[: config.object_points]
+    object_points = obj.surface_points[idx].to(dtype)
+    batch = torch.arange(len(seeds))[:, None]
+    chosen = None
+
+    def energies(final: bool = False):
+        nonlocal chosen
+        wrist = homogeneous(matrix_from_6d(r), t)
+        state = hand.forward_kinematics(hand.joints_from_actuated(z), wrist)
+        if chosen is None or final:
+            chosen = choose_contacts(state.contact_points, obj, groups)
+        contacts = state.contact_points[batch, chosen]
+        d, grad = obj.sdf(contacts)
+        normals = torch.nn.functional.normalize(grad, dim=-1)
+        # Forces act where the contact would touch: project the candidate onto the surface.
+        on_surface = contacts - d[..., None] * normals
+        parts = {
+            "contact": d.abs().sum(-1),
+            "collision": terms.hand_in_object(hand, state, obj) + terms.object_in_hand(hand, state, object_points),
+            "self": terms.self_collision(hand, state),
+            "fc": terms.balanced_wrench_energy(on_surface, normals),
+            "reg": ((z - z0) ** 2).sum(-1) + 100 * ((t - wrist0[:, :3, 3]) ** 2).sum(-1),
+        }
+        total = (config.w_contact * parts["contact"] + config.w_collision * parts["collision"]
+                 + config.w_self * parts["self"] + config.w_fc * parts["fc"] + config.w_reg * parts["reg"])
+        return total, parts, wrist
+
+    for step in range(config.steps):
+        if step % config.reselect == 0:
+            chosen = None
+        optimizer.zero_grad(set_to_none=True)
+        total, _, _ = energies()
+        total.sum().backward()
+        optimizer.step()
+        with torch.no_grad():
+            z.copy_(hand.clamp_actuated(z))
+
+    with torch.no_grad():
+        total, parts, wrist = energies(final=True)
+    wrist = homogeneous(matrix_from_6d(r.detach()), t.detach())
+    actuated = z.detach()
+    pre_wrist, pre_joints, squeeze_joints = make_keyframes(hand, wrist, actuated)
+    return {"wrist": wrist, "actuated": actuated, "pregrasp_wrist": pre_wrist, "pregrasp_joints": pre_joints,
+            "squeeze_joints": squeeze_joints,
+            "records": {f"energy_{k}": v.detach() for k, v in parts.items()} | {"energy": total.detach()},
+            "config": asdict(config)}
