@@ -62,16 +62,6 @@ class GraspBatch:
     def __len__(self) -> int:
         return self.grasp_joints.shape[0]
 
-    @classmethod
-    def from_grasps(cls, hand, object_id: str, method: str, wrist: torch.Tensor, joints: torch.Tensor,
-                    **kwargs) -> GraspBatch:
-        """A batch from grasp keyframes only: pregrasp and squeeze follow the baseline rule
-        (0.9× and 1.1× the joints, clamped to the limits; pregrasp at the grasp wrist)."""
-        pre = torch.clamp(PREGRASP_SCALE * joints, hand.lower, hand.upper)
-        squeeze = torch.clamp(SQUEEZE_SCALE * joints, hand.lower, hand.upper)
-        return cls(hand.name, object_id, method, tuple(hand.joint_names), wrist, joints, wrist.clone(), pre,
-                   squeeze, **kwargs)
-
     def select(self, index: torch.Tensor | np.ndarray) -> GraspBatch:
         """The candidates at `index` (a bool mask or integer indices), records included."""
         index_np = np.asarray(index.cpu() if isinstance(index, torch.Tensor) else index)

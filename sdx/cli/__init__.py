@@ -19,6 +19,8 @@ COMMAND_MODULES = (
     "plugins",
     "hands",
     "simulators",
+    "generators",
+    "synth",
     "bench",
 )
 

@@ -4,19 +4,20 @@
 
 over wrist translation, wrist rotation (6D) and actuated joints, batched, by Adam with the
 joints projected onto their limits after every step. C_coll is hand-into-object plus
-object-into-hand penetration plus self-collision; L_FC is DexGraspNet's net-wrench energy at
-the chosen fingertip contacts; D_contact pulls those contacts onto the surface. The contact
+object-into-hand penetration plus self-collision; L_FC is the balanced-wrench energy (the best
+non-negative mix of inward normal wrenches) at the chosen fingertip contacts; D_contact pulls those contacts onto the surface. The contact
 on each finger is the fingertip candidate nearest the object, re-chosen every `reselect` steps.
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import torch
 
 from sdx.generation import terms
 from sdx.generation.keyframes import make_keyframes
+from sdx.generation.refined import Refined
 from sdx.generation.seeds import Seeds
 from sdx.transforms import homogeneous, matrix_from_6d, matrix_to_6d
 
@@ -37,8 +38,8 @@ class GroundConfig:
     """Weight of the penetration sums, hand↔object (per m)."""
     w_self: float = 100.0
     """Weight of the self-collision sum (per m)."""
-    w_fc: float = 1.0
-    """Weight of the net-wrench force-closure energy."""
+    w_fc: float = 10.0
+    """Weight of the balanced-wrench force-closure energy (terms.balanced_wrench_energy)."""
     w_reg: float = 0.05
     """Weight of ‖q − q_init‖² over actuated joints (rad²) and wrist position (m², ×100)."""
     reselect: int = 25
@@ -66,7 +67,7 @@ def choose_contacts(points: torch.Tensor, obj, groups: list[torch.Tensor]) -> to
 
 
 def ground(hand, obj, seeds: Seeds, generator: torch.Generator, config: GroundConfig | None = None,
-           **params) -> dict:
+           **params) -> Refined:
     """Refine `seeds` on `obj`. Returns the grasp wrist (B,4,4), actuated (B,A), keyframes and the
     final energy terms per candidate."""
     config = config or GroundConfig(**{k: v for k, v in params.items() if k in GroundConfig.__dataclass_fields__})
@@ -121,7 +122,5 @@ def ground(hand, obj, seeds: Seeds, generator: torch.Generator, config: GroundCo
     wrist = homogeneous(matrix_from_6d(r.detach()), t.detach())
     actuated = z.detach()
     pre_wrist, pre_joints, squeeze_joints = make_keyframes(hand, wrist, actuated)
-    return {"wrist": wrist, "actuated": actuated, "pregrasp_wrist": pre_wrist, "pregrasp_joints": pre_joints,
-            "squeeze_joints": squeeze_joints,
-            "records": {f"energy_{k}": v.detach() for k, v in parts.items()} | {"energy": total.detach()},
-            "config": asdict(config)}
+    records = {f"energy_{k}": v.detach() for k, v in parts.items()} | {"energy": total.detach()}
+    return Refined(wrist, actuated, pre_wrist, pre_joints, squeeze_joints, records)

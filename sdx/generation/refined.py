@@ -1,0 +1,32 @@
+"""What a refiner returns: grasp keyframes in actuated space plus per-candidate records."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import torch
+
+from sdx.grasp import PREGRASP_SCALE, SQUEEZE_SCALE
+
+
+@dataclass
+class Refined:
+    wrist: torch.Tensor
+    """(B, 4, 4) grasp palm poses."""
+    actuated: torch.Tensor
+    """(B, A) grasp actuated joints."""
+    pregrasp_wrist: torch.Tensor
+    """(B, 4, 4)"""
+    pregrasp_joints: torch.Tensor
+    """(B, dof)"""
+    squeeze_joints: torch.Tensor
+    """(B, dof)"""
+    records: dict[str, torch.Tensor] = field(default_factory=dict)
+    """Per-candidate values the refiner wants kept (final energy terms, iterations…)."""
+
+    @classmethod
+    def from_grasps(cls, hand, wrist: torch.Tensor, actuated: torch.Tensor, records=None) -> Refined:
+        """Keyframes by the baseline rule for methods that make no pregrasp or squeeze (DESIGN.md §4)."""
+        joints = hand.joints_from_actuated(actuated)
+        return cls(wrist, actuated, wrist.clone(), torch.clamp(PREGRASP_SCALE * joints, hand.lower, hand.upper),
+                   torch.clamp(SQUEEZE_SCALE * joints, hand.lower, hand.upper), records or {})
