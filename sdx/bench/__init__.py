@@ -1,0 +1,1 @@
+"""`sdx bench`: the comparison tables, from table specs (benchmarks/tables) and run results."""
