@@ -49,26 +49,80 @@ def ik_rates(targets: int, candidates: int) -> list[list]:
     return rows
 
 
-def xhand_side_grasps(hand, obj, count: int):
-    """`count` side grasps around the object's vertical axis at mid-height, `closed` preset joints."""
+def _hull_clearance(equations: np.ndarray, points: np.ndarray) -> float:
+    """Smallest distance (m) of points (N, 3) outside a convex hull given by its facet planes
+    (F, 4) (negative: the deepest point inside); exact inside, a lower bound outside."""
+    return float((points @ equations[:, :3].T + equations[:, 3]).max(1).min())
+
+
+def _frame(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """(3, 3) orthonormal columns: first, second made orthogonal to it, their cross product."""
+    a = first / np.linalg.norm(first)
+    b = second - a * (a @ second)
+    b /= np.linalg.norm(b)
+    return np.stack([a, b, np.cross(a, b)], 1)
+
+
+def side_grasps(hand, obj, count: int, contact_margin: float = 0.001):
+    """`count` side grasps around the object's vertical axis at mid-height, as keyframes.
+
+    Per angle: the palm faces the axis with the fingers wrapping horizontally (the axis 45 % of
+    the way along the fingers); the palm is
+    backed off until the flat hand clears the object's hull by 3 mm; the grasp closes the
+    fingers from flat (all joints 0) toward `closed` until the hand first touches the hull (within
+    `contact_margin`), the squeeze closes half the way further, and the pregrasp is the flat
+    hand 3 cm further back. So the rollouts start contact-free and close onto the object, as
+    synthesized grasps do; they are throughput probes, not good grasps.
+    """
+    from scipy.spatial import ConvexHull
+
     from sdx.simulation import GraspKeyframes
 
-    vertices = obj.vertices
-    radius = float(np.linalg.norm(vertices[:, :2] - vertices[:, :2].mean(0), axis=1).max())
-    middle = vertices.mean(0)
-    closed = np.asarray(hand.joints_from_actuated(hand.preset("closed")[None]))[0]
-    q = np.clip(0.8 * closed, np.asarray(hand.lower), np.asarray(hand.upper))
-    wrist = []
+    equations = ConvexHull(np.concatenate(obj.convex_parts)).equations
+    middle = obj.vertices.min(0) + (obj.vertices.max(0) - obj.vertices.min(0)) / 2
+    dtype = hand.dtype
+    # Flat hand (zeros, clamped): XHand's `open` preset swings the thumb 13 cm in front of the palm,
+    # which would keep the palm too far from the object for the fingers to reach it.
+    open_q = torch.clamp(torch.zeros_like(hand.lower), hand.lower, hand.upper)
+    closed_q = hand.joints_from_actuated(hand.preset("closed")[None])[0]
+
+    def points(pose: np.ndarray, fraction: float) -> np.ndarray:
+        q = (open_q + fraction * (closed_q - open_q))[None]
+        state = hand.forward_kinematics(q, torch.as_tensor(pose, dtype=dtype)[None])
+        return state.surface_points[0].double().numpy()
+
+    approach = np.asarray(hand.config.approach, dtype=float)
+    fingers = np.asarray(hand.config.fingers_axis, dtype=float)
+    # The object's axis sits 45 % of the way from the palm origin to the fingertips, so the fingers wrap it.
+    reach = 0.45 * float((points(np.eye(4), 0.0) @ (fingers / np.linalg.norm(fingers))).max())
+    wrist, joints = [], []
     for angle in np.linspace(0, 2 * np.pi, count, endpoint=False):
-        inward = -np.array([np.cos(angle), np.sin(angle), 0.0])  # palm normal: toward the axis
-        fingers = np.cross(inward, [0.0, 0.0, 1.0])  # horizontal, tangent: the fingers wrap around
-        # Palm frame columns in world: x = y × z, y = approach (palm +y), z = -fingers (palm -z is fingers).
-        y_axis, z_axis = inward, -fingers
-        pose = np.eye(4)
-        pose[:3, :3] = np.stack([np.cross(y_axis, z_axis), y_axis, z_axis], 1)
-        pose[:3, 3] = middle - inward * (radius + 0.035) - fingers * 0.02
-        wrist.append(pose)
-    return GraspKeyframes.from_grasp(np.array(wrist), np.repeat(q[None], count, 0), np.asarray(hand.lower), np.asarray(hand.upper))
+        inward = -np.array([np.cos(angle), np.sin(angle), 0.0])
+        tangent = np.cross(inward, [0.0, 0.0, 1.0])
+        pose = np.eye(4)  # palm approach -> inward, palm fingers axis -> the tangent
+        pose[:3, :3] = _frame(inward, tangent) @ _frame(approach, fingers).T
+
+        def at(distance: float) -> np.ndarray:
+            placed = pose.copy()
+            placed[:3, 3] = middle - inward * distance - tangent * reach
+            return placed
+
+        near, far = 0.0, 0.4
+        for _ in range(20):  # the smallest backing-off at which the open hand clears by 3 mm
+            mid = (near + far) / 2
+            near, far = (mid, far) if _hull_clearance(equations, points(at(mid), 0.0)) < 0.003 else (near, mid)
+        grasp_pose = at(far)
+        low, high = 0.0, 1.0
+        for _ in range(12):  # the closing fraction at which the hand first touches
+            mid = (low + high) / 2
+            low, high = (mid, high) if _hull_clearance(equations, points(grasp_pose, mid)) > contact_margin else (low, mid)
+        pre_pose = at(far + 0.03)
+        fraction = low
+        keyframe_q = [open_q, open_q + fraction * (closed_q - open_q),
+                      open_q + min(1.0, fraction + 0.5) * (closed_q - open_q)]
+        wrist.append([pre_pose, grasp_pose, grasp_pose])
+        joints.append(torch.stack(keyframe_q).double().numpy())
+    return GraspKeyframes(wrist=np.array(wrist), joints=np.array(joints))
 
 
 def rollout_rates(hand_name: str, object_name: str, count: int, maniskill_count: int) -> list[list]:
@@ -93,7 +147,7 @@ def rollout_rates(hand_name: str, object_name: str, count: int, maniskill_count:
         mesh.apply_scale(0.001)
     obj = SimObject.from_mesh(object_name, mesh, [mesh.convex_hull])
     sim_hand = SimHand.from_hand(hand)
-    keyframes = xhand_side_grasps(hand, obj, count)
+    keyframes = side_grasps(hand, obj, count)
 
     rows = []
     for name, protocol, n in (("sapien", "lift", count), ("mujoco", "lift", count),

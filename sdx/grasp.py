@@ -67,34 +67,56 @@ class GraspBatch:
         index_np = np.asarray(index.cpu() if isinstance(index, torch.Tensor) else index)
         index_t = torch.as_tensor(index_np)
         human = None if self.human_keypoints is None else self.human_keypoints[index_t]
-        return replace(self, grasp_wrist=self.grasp_wrist[index_t], grasp_joints=self.grasp_joints[index_t],
-                       pregrasp_wrist=self.pregrasp_wrist[index_t], pregrasp_joints=self.pregrasp_joints[index_t],
-                       squeeze_joints=self.squeeze_joints[index_t], human_keypoints=human,
-                       records={k: v[index_np] for k, v in self.records.items()}, meta=dict(self.meta))
+        return replace(
+            self,
+            grasp_wrist=self.grasp_wrist[index_t],
+            grasp_joints=self.grasp_joints[index_t],
+            pregrasp_wrist=self.pregrasp_wrist[index_t],
+            pregrasp_joints=self.pregrasp_joints[index_t],
+            squeeze_joints=self.squeeze_joints[index_t],
+            human_keypoints=human,
+            records={k: v[index_np] for k, v in self.records.items()},
+            meta=dict(self.meta),
+        )
 
     def set_record(self, name: str, values) -> None:
         values = np.asarray(values.detach().cpu() if isinstance(values, torch.Tensor) else values)
         if values.shape[:1] != (len(self),):
-            raise ValueError(f"record {name!r} has shape {values.shape}, expected ({len(self)}, ...)")
+            raise ValueError(
+                f"record {name!r} has shape {values.shape}, expected ({len(self)}, ...)"
+            )
         self.records[name] = values
 
     # ------------------------------------------------------------------ files
 
     def to_arrays(self) -> dict[str, np.ndarray]:
         def pose(prefix: str, wrist: torch.Tensor) -> dict[str, np.ndarray]:
-            return {f"{prefix}_pos": wrist[:, :3, 3].detach().cpu().double().numpy(),
-                    f"{prefix}_quat": matrix_to_quaternion(wrist[:, :3, :3].detach().cpu().double()).numpy()}
+            return {
+                f"{prefix}_pos": wrist[:, :3, 3].detach().cpu().double().numpy(),
+                f"{prefix}_quat": matrix_to_quaternion(
+                    wrist[:, :3, :3].detach().cpu().double()
+                ).numpy(),
+            }
 
-        arrays = {**pose("grasp", self.grasp_wrist), **pose("pregrasp", self.pregrasp_wrist),
-                  "grasp_joints": self.grasp_joints.detach().cpu().double().numpy(),
-                  "pregrasp_joints": self.pregrasp_joints.detach().cpu().double().numpy(),
-                  "squeeze_joints": self.squeeze_joints.detach().cpu().double().numpy()}
+        arrays = {
+            **pose("grasp", self.grasp_wrist),
+            **pose("pregrasp", self.pregrasp_wrist),
+            "grasp_joints": self.grasp_joints.detach().cpu().double().numpy(),
+            "pregrasp_joints": self.pregrasp_joints.detach().cpu().double().numpy(),
+            "squeeze_joints": self.squeeze_joints.detach().cpu().double().numpy(),
+        }
         if self.human_keypoints is not None:
             arrays["human_keypoints"] = self.human_keypoints.detach().cpu().double().numpy()
         for name, values in self.records.items():
             arrays[f"record.{name}"] = values
-        header = {"format_version": FORMAT_VERSION, "hand": self.hand, "object_id": self.object_id,
-                  "method": self.method, "joint_names": list(self.joint_names), "meta": self.meta}
+        header = {
+            "format_version": FORMAT_VERSION,
+            "hand": self.hand,
+            "object_id": self.object_id,
+            "method": self.method,
+            "joint_names": list(self.joint_names),
+            "meta": self.meta,
+        }
         arrays["header"] = np.array(json.dumps(header, sort_keys=True, default=str))
         return arrays
 
@@ -122,11 +144,15 @@ class GraspBatch:
                 arrays = {k: data[k] for k in data.files}
             header = json.loads(str(arrays.pop("header")))
         except (OSError, ValueError, KeyError, json.JSONDecodeError) as error:
-            raise UserError(f"{path} is not a readable sdx grasp batch ({type(error).__name__}: {error}); "
-                            "point at a .npz written by sdx.") from error
+            raise UserError(
+                f"{path} is not a readable sdx grasp batch ({type(error).__name__}: {error}); "
+                "point at a .npz written by sdx."
+            ) from error
         if header.get("format_version") != FORMAT_VERSION:
-            raise UserError(f"{path} has grasp-batch format {header.get('format_version')!r}; this sdx reads "
-                            f"{FORMAT_VERSION}.")
+            raise UserError(
+                f"{path} has grasp-batch format {header.get('format_version')!r}; this sdx reads "
+                f"{FORMAT_VERSION}."
+            )
 
         def pose(prefix: str) -> torch.Tensor:
             rotation = quaternion_to_matrix(torch.as_tensor(arrays[f"{prefix}_quat"]))
@@ -136,11 +162,18 @@ class GraspBatch:
             return torch.as_tensor(arrays[name]).to(dtype)
 
         return cls(
-            hand=header["hand"], object_id=header["object_id"], method=header["method"],
-            joint_names=tuple(header["joint_names"]), grasp_wrist=pose("grasp"), grasp_joints=tensor("grasp_joints"),
-            pregrasp_wrist=pose("pregrasp"), pregrasp_joints=tensor("pregrasp_joints"),
+            hand=header["hand"],
+            object_id=header["object_id"],
+            method=header["method"],
+            joint_names=tuple(header["joint_names"]),
+            grasp_wrist=pose("grasp"),
+            grasp_joints=tensor("grasp_joints"),
+            pregrasp_wrist=pose("pregrasp"),
+            pregrasp_joints=tensor("pregrasp_joints"),
             squeeze_joints=tensor("squeeze_joints"),
             human_keypoints=tensor("human_keypoints") if "human_keypoints" in arrays else None,
-            records={k.removeprefix("record."): v for k, v in arrays.items() if k.startswith("record.")},
+            records={
+                k.removeprefix("record."): v for k, v in arrays.items() if k.startswith("record.")
+            },
             meta=header.get("meta", {}),
         )

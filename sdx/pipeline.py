@@ -37,10 +37,14 @@ class SynthSummary:
     rows: list[list] = field(default_factory=list)
 
     def table(self) -> str:
-        return format_table(["object", "candidates", "pen. mm (mean)", "FC", "s/candidate", "status"], self.rows)
+        return format_table(
+            ["object", "candidates", "pen. mm (mean)", "FC", "s/candidate", "status"], self.rows
+        )
 
 
-def run_synth(job: SynthJob, out, resume: bool = False, progress: TextIO | None = None) -> SynthSummary:
+def run_synth(
+    job: SynthJob, out, resume: bool = False, progress: TextIO | None = None
+) -> SynthSummary:
     from tqdm import tqdm
 
     from sdx.generation import synthesize
@@ -54,13 +58,24 @@ def run_synth(job: SynthJob, out, resume: bool = False, progress: TextIO | None 
     record = find_record("sdx.generators", job.method)
     spec = load_record(record)
     objects = list(load_object_set(job.objects))[: job.limit]
-    config = {"sdx": __version__, "stage": "synth", "job": asdict(job), "method": asdict(spec),
-              "hand": {"name": hand.name, "dof": hand.dof, "joint_names": hand.joint_names}}
+    config = {
+        "sdx": __version__,
+        "stage": "synth",
+        "job": asdict(job),
+        "method": asdict(spec),
+        "hand": {"name": hand.name, "dof": hand.dof, "joint_names": hand.joint_names},
+    }
     provenance = {"hand": hand.provenance, "method": record.provenance}
     store = RunStore.open(out, config, provenance, resume=resume)
 
     summary = SynthSummary()
-    bar = tqdm(objects, desc=f"{job.method} on {hand.name}", unit="object", file=progress, disable=progress is None)
+    bar = tqdm(
+        objects,
+        desc=f"{job.method} on {hand.name}",
+        unit="object",
+        file=progress,
+        disable=progress is None,
+    )
     for entry in bar:
         if store.has_result(spec.name, entry.id):
             batch = store.read_result(spec.name, entry.id)
@@ -81,5 +96,11 @@ def _row(object_id: str, batch, status: str) -> list:
     pen = records.get("penetration_mm")
     fc = records.get("fc_success")
     seconds = batch.meta.get("time_total_s", float("nan")) / max(len(batch), 1)
-    return [object_id, len(batch), "-" if pen is None else f"{np.mean(pen):.2f}",
-            "-" if fc is None else f"{np.mean(fc):.1%}", f"{seconds:.3f}", status]
+    return [
+        object_id,
+        len(batch),
+        "-" if pen is None else f"{np.mean(pen):.2f}",
+        "-" if fc is None else f"{np.mean(fc):.1%}",
+        f"{seconds:.3f}",
+        status,
+    ]

@@ -40,8 +40,12 @@ class PluginRecord:
     @property
     def provenance(self) -> dict[str, str]:
         """What every result records about the plugin that produced it."""
-        return {"plugin": self.name, "group": self.group,
-                "distribution": self.distribution, "version": self.version}
+        return {
+            "plugin": self.name,
+            "group": self.group,
+            "distribution": self.distribution,
+            "version": self.version,
+        }
 
 
 def _entry_points(group: str) -> list[tuple[metadata.EntryPoint, str, str]]:
@@ -66,7 +70,10 @@ def find_plugins(group: str) -> dict[str, list[PluginRecord]]:
         seen.add((ep.name, dist_name))
         record = PluginRecord(group, ep.name, ep.value, dist_name, version)
         by_name.setdefault(ep.name, []).append(record)
-    return {name: sorted(records, key=lambda r: r.distribution) for name, records in sorted(by_name.items())}
+    return {
+        name: sorted(records, key=lambda r: r.distribution)
+        for name, records in sorted(by_name.items())
+    }
 
 
 def load_record(record: PluginRecord) -> Any:
@@ -99,14 +106,16 @@ def find_record(group: str, name: str) -> PluginRecord:
     noun = GROUP_NOUNS[group]
     if name not in plugins:
         close = difflib.get_close_matches(name, list(plugins), n=1, cutoff=0.5)
-        hint = f"; did you mean {close[0]!r}?" if close else (
-            f"; installed: {', '.join(plugins) or 'none'}.")
+        hint = (
+            f"; did you mean {close[0]!r}?"
+            if close
+            else (f"; installed: {', '.join(plugins) or 'none'}.")
+        )
         raise PluginError(f"no {noun} {name!r}{hint}")
     records = plugins[name]
     if len(records) > 1:
         dists = " and ".join(f"{r.distribution} {r.version}" for r in records)
-        raise PluginError(
-            f"{noun} {name!r} is provided by both {dists}; uninstall one of them.")
+        raise PluginError(f"{noun} {name!r} is provided by both {dists}; uninstall one of them.")
     return records[0]
 
 

@@ -54,11 +54,15 @@ def hand_scale(hand, human) -> float:
     over the fingertips both have."""
     tips = [f for f in HUMAN_FINGERS if f"{f}_tip" in hand.keypoint_names]
     if "wrist" not in hand.keypoint_names or not tips:
-        raise UserError(f"hand {hand.name!r} maps no wrist and fingertip keypoints in {hand.config.path}; "
-                        "add `keypoints` to use human-prior methods.")
+        raise UserError(
+            f"hand {hand.name!r} maps no wrist and fingertip keypoints in {hand.config.path}; "
+            "add `keypoints` to use human-prior methods."
+        )
     robot = hand.forward_kinematics(torch.zeros(1, hand.dof, dtype=hand.dtype)).keypoints[0]
     wrist = robot[hand.keypoint_names.index("wrist")]
-    robot_len = torch.stack([(robot[hand.keypoint_names.index(f"{f}_tip")] - wrist).norm() for f in tips]).mean()
+    robot_len = torch.stack(
+        [(robot[hand.keypoint_names.index(f"{f}_tip")] - wrist).norm() for f in tips]
+    ).mean()
     human_kp = human.local_keypoints(torch.zeros(1, human.num_joints, dtype=torch.float64))[0]
     human_len = torch.stack([human_kp[TIP_INDEX[f]].norm() for f in tips]).mean()
     return float(robot_len / human_len)
@@ -84,7 +88,11 @@ def joint_prior(hand, human_angles: torch.Tensor | None, human) -> torch.Tensor:
     for finger, joints in finger_joint_map(hand).items():
         f = HUMAN_FINGERS.index(finger)
         flex = slice(4 * f + 1, 4 * f + 4)  # the finger's three flexion-type angles
-        share = ((human_angles[:, flex] - lower[flex]) / (upper[flex] - lower[flex])).mean(-1).clamp(0, 1)
+        share = (
+            ((human_angles[:, flex] - lower[flex]) / (upper[flex] - lower[flex]))
+            .mean(-1)
+            .clamp(0, 1)
+        )
         for j in joints:
             z[:, j] = open_z[j] + share.to(z) * (closed_z[j] - open_z[j])
     return z
@@ -106,8 +114,15 @@ def _initial_wrist(hand, human_kp: torch.Tensor, human_wrist: torch.Tensor, huma
     return homogeneous(rotation, translation)
 
 
-def retarget(hand, human_keypoints: torch.Tensor, human_wrist: torch.Tensor, human_angles: torch.Tensor | None,
-             human, config: RetargetConfig | None = None, scale: float | None = None) -> Seeds:
+def retarget(
+    hand,
+    human_keypoints: torch.Tensor,
+    human_wrist: torch.Tensor,
+    human_angles: torch.Tensor | None,
+    human,
+    config: RetargetConfig | None = None,
+    scale: float | None = None,
+) -> Seeds:
     """Robot seeds (n) for human keypoints (n, 21, 3) with their hand-frame poses (n, 4, 4).
 
     `scale` overrides the robot-to-human size ratio (1.0 for keypoints that came from the robot itself).
@@ -118,15 +133,36 @@ def retarget(hand, human_keypoints: torch.Tensor, human_wrist: torch.Tensor, hum
     kp_h = human_keypoints.to(dtype)
     kp_h = kp_h[:, :1] + scale * (kp_h - kp_h[:, :1])  # x̄ᴴ: scaled about the human wrist
     target = kp_h[:, hand.keypoint_indices]  # (n, K, 3) the keypoints the robot has
-    weights = torch.tensor([config.tip_weight if name.endswith("_tip") else 1.0 for name in hand.keypoint_names],
-                           dtype=dtype)
-    tips = [(f, hand.keypoint_names.index(f"{f}_tip")) for f in HUMAN_FINGERS if f"{f}_tip" in hand.keypoint_names]
+    weights = torch.tensor(
+        [config.tip_weight if name.endswith("_tip") else 1.0 for name in hand.keypoint_names],
+        dtype=dtype,
+    )
+    tips = [
+        (f, hand.keypoint_names.index(f"{f}_tip"))
+        for f in HUMAN_FINGERS
+        if f"{f}_tip" in hand.keypoint_names
+    ]
     wrist_k = hand.keypoint_names.index("wrist")
     human_dirs = torch.nn.functional.normalize(
-        torch.stack([kp_h[:, TIP_INDEX[f]] - kp_h[:, 0] for f, _ in tips], 1), dim=-1)
-    pinch_pairs = [(i, j) for i, (f, _) in enumerate(tips) for j, (g, _) in enumerate(tips) if f == "thumb" and g != f]
-    pinch_human = torch.stack([(kp_h[:, TIP_INDEX[tips[i][0]]] - kp_h[:, TIP_INDEX[tips[j][0]]]).norm(dim=-1)
-                               for i, j in pinch_pairs], 1) if pinch_pairs else None
+        torch.stack([kp_h[:, TIP_INDEX[f]] - kp_h[:, 0] for f, _ in tips], 1), dim=-1
+    )
+    pinch_pairs = [
+        (i, j)
+        for i, (f, _) in enumerate(tips)
+        for j, (g, _) in enumerate(tips)
+        if f == "thumb" and g != f
+    ]
+    pinch_human = (
+        torch.stack(
+            [
+                (kp_h[:, TIP_INDEX[tips[i][0]]] - kp_h[:, TIP_INDEX[tips[j][0]]]).norm(dim=-1)
+                for i, j in pinch_pairs
+            ],
+            1,
+        )
+        if pinch_pairs
+        else None
+    )
 
     z_prior = joint_prior(hand, None if human_angles is None else human_angles.to(dtype), human)
     z_prior = z_prior.expand(kp_h.shape[0], -1)
@@ -134,22 +170,36 @@ def retarget(hand, human_keypoints: torch.Tensor, human_wrist: torch.Tensor, hum
     t = wrist0[:, :3, 3].clone().requires_grad_(True)
     r = matrix_to_6d(wrist0[:, :3, :3]).clone().requires_grad_(True)
     z = z_prior.clone().requires_grad_(True)
-    optimizer = torch.optim.Adam([{"params": [t], "lr": config.lr_translation},
-                                  {"params": [r], "lr": config.lr_rotation},
-                                  {"params": [z], "lr": config.lr_joints}])
+    optimizer = torch.optim.Adam(
+        [
+            {"params": [t], "lr": config.lr_translation},
+            {"params": [r], "lr": config.lr_rotation},
+            {"params": [z], "lr": config.lr_joints},
+        ]
+    )
     for _ in range(config.steps):
         optimizer.zero_grad(set_to_none=True)
-        state = hand.forward_kinematics(hand.joints_from_actuated(z), homogeneous(matrix_from_6d(r), t))
+        state = hand.forward_kinematics(
+            hand.joints_from_actuated(z), homogeneous(matrix_from_6d(r), t)
+        )
         kp_r = state.keypoints
         loss = (weights * ((kp_r - target) ** 2).sum(-1)).sum(-1)
         robot_dirs = torch.nn.functional.normalize(
-            torch.stack([kp_r[:, k] - kp_r[:, wrist_k] for _, k in tips], 1), dim=-1)
+            torch.stack([kp_r[:, k] - kp_r[:, wrist_k] for _, k in tips], 1), dim=-1
+        )
         loss = loss + config.w_dir * (1 - (robot_dirs * human_dirs).sum(-1)).sum(-1)
         if pinch_human is not None:
-            pinch_robot = torch.stack([(kp_r[:, tips[i][1]] - kp_r[:, tips[j][1]]).norm(dim=-1) for i, j in pinch_pairs], 1)
+            pinch_robot = torch.stack(
+                [(kp_r[:, tips[i][1]] - kp_r[:, tips[j][1]]).norm(dim=-1) for i, j in pinch_pairs],
+                1,
+            )
             pinched = (pinch_human < PINCH_DISTANCE).to(dtype)
             loss = loss + config.w_pinch * (pinched * (pinch_robot - pinch_human) ** 2).sum(-1)
-        loss = loss + config.w_prior * ((z - z_prior) ** 2).sum(-1) + config.w_self * terms.self_collision(hand, state)
+        loss = (
+            loss
+            + config.w_prior * ((z - z_prior) ** 2).sum(-1)
+            + config.w_self * terms.self_collision(hand, state)
+        )
         loss.sum().backward()
         optimizer.step()
         with torch.no_grad():

@@ -27,8 +27,23 @@ from typing import Any
 from sdx.errors import UserError
 from sdx.grasp import GraspBatch
 
-ENVIRONMENT_PACKAGES = ("sdx", "torch", "numpy", "scipy", "pytorch-kinematics", "trimesh", "sapien", "mani-skill",
-                        "mujoco", "proxsuite", "qpsolvers", "python-fcl", "warp-lang", "coacd", "yourdfpy")
+ENVIRONMENT_PACKAGES = (
+    "sdx",
+    "torch",
+    "numpy",
+    "scipy",
+    "pytorch-kinematics",
+    "trimesh",
+    "sapien",
+    "mani-skill",
+    "mujoco",
+    "proxsuite",
+    "qpsolvers",
+    "python-fcl",
+    "warp-lang",
+    "coacd",
+    "yourdfpy",
+)
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
@@ -54,9 +69,15 @@ def environment() -> dict[str, Any]:
             versions[name] = None
     import torch
 
-    return {"python": sys.version.split()[0], "platform": platform.platform(), "machine": platform.machine(),
-            "host": socket.gethostname(), "cpu_count": os.cpu_count(), "torch_threads": torch.get_num_threads(),
-            "packages": versions}
+    return {
+        "python": sys.version.split()[0],
+        "platform": platform.platform(),
+        "machine": platform.machine(),
+        "host": socket.gethostname(),
+        "cpu_count": os.cpu_count(),
+        "torch_threads": torch.get_num_threads(),
+        "packages": versions,
+    }
 
 
 def _first_difference(a: Any, b: Any, prefix: str = "") -> str | None:
@@ -76,8 +97,13 @@ class RunStore:
         self.root = Path(root)
 
     @classmethod
-    def open(cls, root: str | Path, config: dict[str, Any], provenance: dict[str, Any] | None = None,
-             resume: bool = False) -> RunStore:
+    def open(
+        cls,
+        root: str | Path,
+        config: dict[str, Any],
+        provenance: dict[str, Any] | None = None,
+        resume: bool = False,
+    ) -> RunStore:
         """Start a run in `root`, or continue one with the same config when `resume` is set."""
         store = cls(Path(root))
         config = json.loads(json.dumps(config, default=str))  # normalise to what JSON keeps
@@ -86,17 +112,25 @@ class RunStore:
             try:
                 existing = json.loads(config_path.read_text())
             except json.JSONDecodeError as error:
-                raise UserError(f"{config_path} is not valid JSON ({error}); use another --out folder.") from error
+                raise UserError(
+                    f"{config_path} is not valid JSON ({error}); use another --out folder."
+                ) from error
             if not resume:
-                raise UserError(f"{store.root} already holds a run; pass --resume to continue it or choose "
-                                "another --out folder.")
+                raise UserError(
+                    f"{store.root} already holds a run; pass --resume to continue it or choose "
+                    "another --out folder."
+                )
             difference = _first_difference(existing, config)
             if difference:
-                raise UserError(f"{store.root} was written with a different config (`{difference}`: "
-                                f"{_lookup(existing, difference)!r} there, {_lookup(config, difference)!r} now); "
-                                "resume it with the same options or choose another --out folder.")
+                raise UserError(
+                    f"{store.root} was written with a different config (`{difference}`: "
+                    f"{_lookup(existing, difference)!r} there, {_lookup(config, difference)!r} now); "
+                    "resume it with the same options or choose another --out folder."
+                )
         elif store.root.exists() and any(store.root.iterdir()):
-            raise UserError(f"{store.root} exists and is not an sdx run folder; choose another --out folder.")
+            raise UserError(
+                f"{store.root} exists and is not an sdx run folder; choose another --out folder."
+            )
         else:
             write_json_atomic(config_path, config)
         write_json_atomic(store.root / "environment.json", environment())
@@ -124,7 +158,13 @@ class RunStore:
     def results(self, method: str | None = None) -> list[tuple[str, str]]:
         """(method, object_id) of every finished result, sorted."""
         base = self.root / "results"
-        methods = [method] if method else sorted(p.name for p in base.iterdir() if p.is_dir()) if base.is_dir() else []
+        methods = (
+            [method]
+            if method
+            else sorted(p.name for p in base.iterdir() if p.is_dir())
+            if base.is_dir()
+            else []
+        )
         return [(m, p.stem) for m in methods for p in sorted((base / m).glob("*.npz"))]
 
 

@@ -1,9 +1,9 @@
 """Helpers for plugin authors' own test suites.
 
-    # tests/test_my_hand.py
-    from sdx.testing import assert_hand_conforms
-    def test_conforms():
-        assert_hand_conforms("my_hand")        # or a path to hand.yaml
+# tests/test_my_hand.py
+from sdx.testing import assert_hand_conforms
+def test_conforms():
+    assert_hand_conforms("my_hand")        # or a path to hand.yaml
 """
 
 from __future__ import annotations

@@ -59,19 +59,58 @@ def matrix_to_quaternion(rotation: torch.Tensor) -> torch.Tensor:
     trace = m[..., 0, 0] + m[..., 1, 1] + m[..., 2, 2]
     candidates = torch.stack(
         [
-            torch.stack([1 + trace, m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1]], -1),
-            torch.stack([m[..., 2, 1] - m[..., 1, 2], 1 + m[..., 0, 0] - m[..., 1, 1] - m[..., 2, 2], m[..., 0, 1] + m[..., 1, 0], m[..., 0, 2] + m[..., 2, 0]], -1),
-            torch.stack([m[..., 0, 2] - m[..., 2, 0], m[..., 0, 1] + m[..., 1, 0], 1 - m[..., 0, 0] + m[..., 1, 1] - m[..., 2, 2], m[..., 1, 2] + m[..., 2, 1]], -1),
-            torch.stack([m[..., 1, 0] - m[..., 0, 1], m[..., 0, 2] + m[..., 2, 0], m[..., 1, 2] + m[..., 2, 1], 1 - m[..., 0, 0] - m[..., 1, 1] + m[..., 2, 2]], -1),
+            torch.stack(
+                [
+                    1 + trace,
+                    m[..., 2, 1] - m[..., 1, 2],
+                    m[..., 0, 2] - m[..., 2, 0],
+                    m[..., 1, 0] - m[..., 0, 1],
+                ],
+                -1,
+            ),
+            torch.stack(
+                [
+                    m[..., 2, 1] - m[..., 1, 2],
+                    1 + m[..., 0, 0] - m[..., 1, 1] - m[..., 2, 2],
+                    m[..., 0, 1] + m[..., 1, 0],
+                    m[..., 0, 2] + m[..., 2, 0],
+                ],
+                -1,
+            ),
+            torch.stack(
+                [
+                    m[..., 0, 2] - m[..., 2, 0],
+                    m[..., 0, 1] + m[..., 1, 0],
+                    1 - m[..., 0, 0] + m[..., 1, 1] - m[..., 2, 2],
+                    m[..., 1, 2] + m[..., 2, 1],
+                ],
+                -1,
+            ),
+            torch.stack(
+                [
+                    m[..., 1, 0] - m[..., 0, 1],
+                    m[..., 0, 2] + m[..., 2, 0],
+                    m[..., 1, 2] + m[..., 2, 1],
+                    1 - m[..., 0, 0] - m[..., 1, 1] + m[..., 2, 2],
+                ],
+                -1,
+            ),
         ],
         -2,
     )  # (B, 4, 4): row k is 4 q_k q (unnormalised) for the k-th largest-component choice
     diagonal = torch.stack(
-        [1 + trace, 1 + m[..., 0, 0] - m[..., 1, 1] - m[..., 2, 2], 1 - m[..., 0, 0] + m[..., 1, 1] - m[..., 2, 2], 1 - m[..., 0, 0] - m[..., 1, 1] + m[..., 2, 2]],
+        [
+            1 + trace,
+            1 + m[..., 0, 0] - m[..., 1, 1] - m[..., 2, 2],
+            1 - m[..., 0, 0] + m[..., 1, 1] - m[..., 2, 2],
+            1 - m[..., 0, 0] - m[..., 1, 1] + m[..., 2, 2],
+        ],
         -1,
     )
     best = diagonal.argmax(-1)
-    quaternion = torch.gather(candidates, -2, best[..., None, None].expand(*best.shape, 1, 4)).squeeze(-2)
+    quaternion = torch.gather(
+        candidates, -2, best[..., None, None].expand(*best.shape, 1, 4)
+    ).squeeze(-2)
     quaternion = quaternion / quaternion.norm(dim=-1, keepdim=True)
     return quaternion * torch.where(quaternion[..., :1] < 0, -1.0, 1.0)
 
@@ -114,7 +153,9 @@ def rotation_angle_between(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     return rotation_log(a @ b.transpose(-1, -2)).norm(dim=-1)
 
 
-def interpolate_poses(start: torch.Tensor, end: torch.Tensor, fractions: torch.Tensor) -> torch.Tensor:
+def interpolate_poses(
+    start: torch.Tensor, end: torch.Tensor, fractions: torch.Tensor
+) -> torch.Tensor:
     """Poses between `start` and `end` (B, 4, 4): straight-line translation, geodesic rotation.
 
     fractions (S,) in [0, 1] -> (B, S, 4, 4).
@@ -122,8 +163,12 @@ def interpolate_poses(start: torch.Tensor, end: torch.Tensor, fractions: torch.T
     relative = rotation_log(end[:, :3, :3] @ start[:, :3, :3].transpose(-1, -2))  # (B, 3)
     steps = fractions.to(start)[None, :, None] * relative[:, None, :]  # (B, S, 3)
     batch, count = start.shape[0], fractions.shape[0]
-    rotation = rotation_exp(steps.reshape(-1, 3)).reshape(batch, count, 3, 3) @ start[:, None, :3, :3]
-    translation = start[:, None, :3, 3] + fractions.to(start)[None, :, None] * (end[:, None, :3, 3] - start[:, None, :3, 3])
+    rotation = (
+        rotation_exp(steps.reshape(-1, 3)).reshape(batch, count, 3, 3) @ start[:, None, :3, :3]
+    )
+    translation = start[:, None, :3, 3] + fractions.to(start)[None, :, None] * (
+        end[:, None, :3, 3] - start[:, None, :3, 3]
+    )
     poses = torch.zeros(batch, count, 4, 4, dtype=start.dtype, device=start.device)
     poses[..., :3, :3] = rotation
     poses[..., :3, 3] = translation
@@ -140,10 +185,10 @@ def invert_pose(pose: torch.Tensor) -> torch.Tensor:
     inverse[..., 3, 3] = 1.0
     return inverse
 
+
 def matrix_to_6d(rotation: torch.Tensor) -> torch.Tensor:
     """(..., 3, 3) -> (..., 6): the first two columns, column-major (x axis, then y axis)."""
     return torch.cat([rotation[..., :, 0], rotation[..., :, 1]], dim=-1)
-
 
 
 def matrix_from_6d(six: torch.Tensor) -> torch.Tensor:
@@ -155,7 +200,6 @@ def matrix_from_6d(six: torch.Tensor) -> torch.Tensor:
     return torch.stack([x, y, z], dim=-1)
 
 
-
 def frame_from_axes(x_axis: torch.Tensor, z_axis: torch.Tensor) -> torch.Tensor:
     """Right-handed rotation (..., 3, 3) with the given z axis and x axis projected orthogonal to it."""
     z = torch.nn.functional.normalize(z_axis, dim=-1)
@@ -163,7 +207,6 @@ def frame_from_axes(x_axis: torch.Tensor, z_axis: torch.Tensor) -> torch.Tensor:
     x = torch.nn.functional.normalize(x, dim=-1)
     y = torch.cross(z, x, dim=-1)
     return torch.stack([x, y, z], dim=-1)
-
 
 
 def homogeneous(rotation: torch.Tensor, translation: torch.Tensor) -> torch.Tensor:

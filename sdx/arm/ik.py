@@ -76,9 +76,13 @@ def pose_error(current: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
     return torch.cat([position, rotation], -1)
 
 
-def random_seeds(arm: ArmModel, count: int, restarts: int, generator: torch.Generator | None) -> torch.Tensor:
+def random_seeds(
+    arm: ArmModel, count: int, restarts: int, generator: torch.Generator | None
+) -> torch.Tensor:
     """(count, restarts, dof) seeds: home first, then uniform samples inside the joint limits."""
-    uniform = torch.rand(count, restarts, arm.dof, generator=generator, dtype=arm.dtype).to(arm.device)
+    uniform = torch.rand(count, restarts, arm.dof, generator=generator, dtype=arm.dtype).to(
+        arm.device
+    )
     seeds = arm.lower + uniform * (arm.upper - arm.lower)
     seeds[:, 0] = arm.home
     return seeds
@@ -175,13 +179,19 @@ def solve_ik(
     return solution
 
 
-def _solve_from(arm: ArmModel, targets: torch.Tensor, seeds: torch.Tensor, config: IKConfig, tracking: bool) -> IKSolution:
+def _solve_from(
+    arm: ArmModel, targets: torch.Tensor, seeds: torch.Tensor, config: IKConfig, tracking: bool
+) -> IKSolution:
     batch, restarts = seeds.shape[:2]
     flat_targets = targets.to(arm.dtype)[:, None].expand(batch, restarts, 4, 4).reshape(-1, 4, 4)
     iterations = config.tracking_iterations if tracking else config.max_iterations
-    q, position_error, orientation_error = refine(arm, flat_targets, seeds.reshape(-1, arm.dof), config, iterations)
+    q, position_error, orientation_error = refine(
+        arm, flat_targets, seeds.reshape(-1, arm.dof), config, iterations
+    )
     q = wrap_toward(q, seeds.reshape(-1, arm.dof) if tracking else arm.home.expand_as(q), arm)
-    converged = (position_error <= config.position_tolerance) & (orientation_error <= config.orientation_tolerance)
+    converged = (position_error <= config.position_tolerance) & (
+        orientation_error <= config.orientation_tolerance
+    )
     return IKSolution(
         q.reshape(batch, restarts, arm.dof),
         position_error.reshape(batch, restarts),

@@ -72,19 +72,25 @@ def _floats(text: str | None, count: int) -> list[float]:
     return values
 
 
-def _spheres_for_primitive(link: str, element: ElementTree.Element, origin: np.ndarray) -> list[CollisionSphere]:
+def _spheres_for_primitive(
+    link: str, element: ElementTree.Element, origin: np.ndarray
+) -> list[CollisionSphere]:
     """Cover a URDF <cylinder> or <sphere> with spheres (a cylinder by spheres along its axis)."""
     cylinder, sphere = element.find("cylinder"), element.find("sphere")
     if sphere is not None:
         return [CollisionSphere(link, tuple(origin[:3, 3]), float(sphere.get("radius")))]
     if cylinder is None:
-        raise ConfigError(f"arm link {link!r}: only <cylinder> and <sphere> collision primitives are supported")
+        raise ConfigError(
+            f"arm link {link!r}: only <cylinder> and <sphere> collision primitives are supported"
+        )
     radius, length = float(cylinder.get("radius")), float(cylinder.get("length"))
     inner = max(length - 2 * radius, 0.0)
     count = max(1, math.ceil(inner / radius) + 1)
     offsets = np.linspace(-inner / 2, inner / 2, count) if count > 1 else np.zeros(1)
     axis = origin[:3, 2]
-    return [CollisionSphere(link, tuple(origin[:3, 3] + offset * axis), radius) for offset in offsets]
+    return [
+        CollisionSphere(link, tuple(origin[:3, 3] + offset * axis), radius) for offset in offsets
+    ]
 
 
 class ArmModel:
@@ -112,7 +118,9 @@ class ArmModel:
         link = tip_link
         while link != base_link:
             if link not in by_child:
-                raise ConfigError(f"{self.urdf_path}: link {link!r} is not connected to {base_link!r}")
+                raise ConfigError(
+                    f"{self.urdf_path}: link {link!r} is not connected to {base_link!r}"
+                )
             chain.append(self._read_joint(by_child[link]))
             link = by_child[link].find("parent").get("link")
         self.chain = tuple(reversed(chain))
@@ -122,11 +130,20 @@ class ArmModel:
         self.dof = len(movable)
         self.lower = torch.tensor([j.lower for j in movable], dtype=dtype, device=self.device)
         self.upper = torch.tensor([j.upper for j in movable], dtype=dtype, device=self.device)
-        self.velocity_limit = torch.tensor([j.velocity for j in movable], dtype=dtype, device=self.device)
+        self.velocity_limit = torch.tensor(
+            [j.velocity for j in movable], dtype=dtype, device=self.device
+        )
         self.home = torch.tensor(home, dtype=dtype, device=self.device)
-        self._origins = [torch.tensor(j.origin, dtype=dtype, device=self.device) for j in self.chain]
-        self._axes = [None if j.axis is None else torch.tensor(j.axis, dtype=dtype, device=self.device) for j in self.chain]
-        self._is_z_axis = [j.axis is not None and bool(np.allclose(j.axis, (0.0, 0.0, 1.0))) for j in self.chain]
+        self._origins = [
+            torch.tensor(j.origin, dtype=dtype, device=self.device) for j in self.chain
+        ]
+        self._axes = [
+            None if j.axis is None else torch.tensor(j.axis, dtype=dtype, device=self.device)
+            for j in self.chain
+        ]
+        self._is_z_axis = [
+            j.axis is not None and bool(np.allclose(j.axis, (0.0, 0.0, 1.0))) for j in self.chain
+        ]
 
         spheres: list[CollisionSphere] = []
         for link_element in root.findall("link"):
@@ -141,9 +158,15 @@ class ArmModel:
                 )
                 spheres.extend(_spheres_for_primitive(name, collision.find("geometry"), origin))
         self.spheres = tuple(spheres)
-        self.sphere_link_index = torch.tensor([self.links.index(s.link) for s in spheres], device=self.device)
-        self.sphere_centers = torch.tensor([s.center for s in spheres], dtype=dtype, device=self.device)
-        self.sphere_radii = torch.tensor([s.radius for s in spheres], dtype=dtype, device=self.device)
+        self.sphere_link_index = torch.tensor(
+            [self.links.index(s.link) for s in spheres], device=self.device
+        )
+        self.sphere_centers = torch.tensor(
+            [s.center for s in spheres], dtype=dtype, device=self.device
+        )
+        self.sphere_radii = torch.tensor(
+            [s.radius for s in spheres], dtype=dtype, device=self.device
+        )
 
     @staticmethod
     def _read_joint(element: ElementTree.Element) -> ChainJoint:
@@ -156,10 +179,16 @@ class ArmModel:
         if kind == "fixed":
             return ChainJoint(element.get("name"), element.find("child").get("link"), origin, None)
         if kind not in ("revolute", "continuous"):
-            raise ConfigError(f"arm joint {element.get('name')!r}: type {kind!r} is not supported (revolute only)")
+            raise ConfigError(
+                f"arm joint {element.get('name')!r}: type {kind!r} is not supported (revolute only)"
+            )
         axis = np.array(_floats(element.find("axis").get("xyz"), 3))
         limit = element.find("limit")
-        lower, upper = (-math.pi, math.pi) if kind == "continuous" else (float(limit.get("lower")), float(limit.get("upper")))
+        lower, upper = (
+            (-math.pi, math.pi)
+            if kind == "continuous"
+            else (float(limit.get("lower")), float(limit.get("upper")))
+        )
         return ChainJoint(
             element.get("name"),
             element.find("child").get("link"),
@@ -171,7 +200,9 @@ class ArmModel:
             float(limit.get("effort", 0.0)),
         )
 
-    def _walk(self, q: torch.Tensor) -> tuple[list[torch.Tensor], list[torch.Tensor], list[torch.Tensor]]:
+    def _walk(
+        self, q: torch.Tensor
+    ) -> tuple[list[torch.Tensor], list[torch.Tensor], list[torch.Tensor]]:
         """Per link its rotation (B, 3, 3) and position (B, 3), and per movable joint its world axis (B, 3).
 
         Rotations and translations are kept apart (no 4x4 products) and a joint about its own z
@@ -191,7 +222,14 @@ class ArmModel:
                     axes.append(rotation[:, :, 2])
                     c, s = torch.cos(angle)[:, None], torch.sin(angle)[:, None]
                     x_column, y_column = rotation[:, :, 0], rotation[:, :, 1]
-                    rotation = torch.stack([c * x_column + s * y_column, c * y_column - s * x_column, rotation[:, :, 2]], -1)
+                    rotation = torch.stack(
+                        [
+                            c * x_column + s * y_column,
+                            c * y_column - s * x_column,
+                            rotation[:, :, 2],
+                        ],
+                        -1,
+                    )
                 else:
                     axes.append(rotation @ axis)
                     rotation = rotation @ axis_angle_matrix(axis, angle)
@@ -213,7 +251,9 @@ class ArmModel:
         rotations, positions, _ = self._walk(q)
         return _homogeneous(torch.stack(rotations, 1), torch.stack(positions, 1))
 
-    def forward_kinematics_with_jacobian(self, q: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def forward_kinematics_with_jacobian(
+        self, q: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor]:
         """Tip pose (B, 4, 4) and geometric Jacobian (B, 6, dof): rows (linear; angular), base frame."""
         rotations, positions, axes = self._walk(q)
         axis = torch.stack(axes, -1)  # (B, 3, dof)
@@ -226,7 +266,9 @@ class ArmModel:
         """Collision sphere centres: q (B, dof) -> (B, S, 3); in world if `base_pose` (4, 4) is given."""
         rotations, positions, _ = self._walk(q)
         rotation = torch.stack(rotations, 1)[:, self.sphere_link_index]  # (B, S, 3, 3)
-        centers = (rotation @ self.sphere_centers[None, :, :, None]).squeeze(-1) + torch.stack(positions, 1)[:, self.sphere_link_index]
+        centers = (rotation @ self.sphere_centers[None, :, :, None]).squeeze(-1) + torch.stack(
+            positions, 1
+        )[:, self.sphere_link_index]
         if base_pose is not None:
             base_pose = base_pose.to(centers)
             centers = centers @ base_pose[:3, :3].T + base_pose[:3, 3]

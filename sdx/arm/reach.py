@@ -69,7 +69,9 @@ def _self_collision_pairs(arm: ArmModel, gap: int) -> torch.Tensor:
     return torch.stack([i[keep], j[keep]], 1)
 
 
-def _point_clearance(centers: torch.Tensor, radii: torch.Tensor, points: torch.Tensor, chunk: int = 16384) -> torch.Tensor:
+def _point_clearance(
+    centers: torch.Tensor, radii: torch.Tensor, points: torch.Tensor, chunk: int = 16384
+) -> torch.Tensor:
     """Per sphere: distance from its surface to the nearest point (m). centers (M, 3), radii (M,), points (N, 3)."""
     clearance = torch.full((centers.shape[0],), float("inf"), dtype=centers.dtype)
     if points.numel() == 0:
@@ -104,7 +106,11 @@ def check_reach(
     if count != len(keyframes):
         raise ValueError(f"palm_path has {count} keyframes but {len(keyframes)} names were given")
     base = torch.as_tensor(scene.arm_base_pose(), dtype=dtype)
-    tool_path = invert_pose(base) @ palm_path.to(dtype) @ invert_pose(torch.as_tensor(tool_from_palm, dtype=dtype))
+    tool_path = (
+        invert_pose(base)
+        @ palm_path.to(dtype)
+        @ invert_pose(torch.as_tensor(tool_from_palm, dtype=dtype))
+    )
 
     finite = torch.isfinite(tool_path).flatten(1).all(1)
     tool_path = torch.where(finite[:, None, None, None], tool_path, torch.eye(4, dtype=dtype))
@@ -126,7 +132,9 @@ def check_reach(
     for w in range(1, width):
         flat_target = waypoints[:, w, None].expand(batch, restarts, 4, 4).reshape(-1, 4, 4)
         previous = q_path[-1].reshape(-1, arm.dof)
-        q, p_err, o_err = refine(arm, flat_target, previous, config.ik, config.ik.tracking_iterations)
+        q, p_err, o_err = refine(
+            arm, flat_target, previous, config.ik, config.ik.tracking_iterations
+        )
         q = wrap_toward(q, previous, arm)
         q_path.append(q.reshape(batch, restarts, arm.dof))
         position_error.append(p_err.reshape(batch, restarts))
@@ -135,29 +143,45 @@ def check_reach(
     position_error = torch.stack(position_error, 2)  # (B, K, W)
     orientation_error = torch.stack(orientation_error, 2)
 
-    reached = (position_error <= config.ik.position_tolerance) & (orientation_error <= config.ik.orientation_tolerance)
+    reached = (position_error <= config.ik.position_tolerance) & (
+        orientation_error <= config.ik.orientation_tolerance
+    )
     jump = torch.zeros_like(reached)
-    jump[..., 1:] = (q_path[..., 1:, :] - q_path[..., :-1, :]).abs().amax(-1) > config.max_joint_step
+    jump[..., 1:] = (q_path[..., 1:, :] - q_path[..., :-1, :]).abs().amax(
+        -1
+    ) > config.max_joint_step
 
     flat_q = q_path.reshape(-1, arm.dof)
     centers = arm.sphere_world(flat_q, base)  # (B*K*W, S, 3)
     radii = arm.sphere_radii
     mounted = arm.sphere_link_index <= arm.links.index("ur5e_shoulder_link")  # bolted to the table
     table_clear = centers[..., 2] - radii - scene.table_top
-    table_hit = ((table_clear < config.collision_margin) & ~mounted).any(-1).reshape(batch, restarts, width)
+    table_hit = (
+        ((table_clear < config.collision_margin) & ~mounted).any(-1).reshape(batch, restarts, width)
+    )
     if object_points is not None and len(object_points) > 0:
         points = torch.as_tensor(object_points, dtype=dtype)
         clearance = _point_clearance(centers.reshape(-1, 3), radii.repeat(centers.shape[0]), points)
-        object_hit = (clearance.reshape(centers.shape[:2]) < config.collision_margin).any(-1).reshape(batch, restarts, width)
+        object_hit = (
+            (clearance.reshape(centers.shape[:2]) < config.collision_margin)
+            .any(-1)
+            .reshape(batch, restarts, width)
+        )
     else:
         object_hit = torch.zeros_like(reached)
     pairs = _self_collision_pairs(arm, config.self_collision_link_gap)
-    gaps = (centers[:, pairs[:, 0]] - centers[:, pairs[:, 1]]).norm(dim=-1) - radii[pairs[:, 0]] - radii[pairs[:, 1]]
+    gaps = (
+        (centers[:, pairs[:, 0]] - centers[:, pairs[:, 1]]).norm(dim=-1)
+        - radii[pairs[:, 0]]
+        - radii[pairs[:, 1]]
+    )
     self_hit = (gaps < 0).any(-1).reshape(batch, restarts, width)
 
     ok = reached & ~jump & ~table_hit & ~object_hit & ~self_hit  # (B, K, W)
     chain_ok = ok.all(-1) & finite[:, None]
-    motion = (q_path[..., 1:, :] - q_path[..., :-1, :]).abs().sum((-1, -2)) + (q_path[..., 0, :] - arm.home).abs().sum(-1)
+    motion = (q_path[..., 1:, :] - q_path[..., :-1, :]).abs().sum((-1, -2)) + (
+        q_path[..., 0, :] - arm.home
+    ).abs().sum(-1)
     # Prefer a valid chain; among them the least joint motion; among invalid ones the one that got furthest.
     progress = ok.to(torch.int64).cumprod(-1).sum(-1)
     score = torch.where(chain_ok, motion, 1e6 - progress.to(dtype))
@@ -175,14 +199,20 @@ def check_reach(
         k = chosen[b]
         w = int(progress[b, k].clamp(max=width - 1))
         segment = next(i for i, index in enumerate(keyframe_waypoint) if index >= w)
-        where = keyframes[segment] if keyframe_waypoint[segment] == w else f"the way to the {keyframes[segment]} pose"
+        where = (
+            keyframes[segment]
+            if keyframe_waypoint[segment] == w
+            else f"the way to the {keyframes[segment]} pose"
+        )
         if not reached[b, k, w]:
             reasons.append(
                 f"no IK solution at {where}: best error {1000 * position_error[b, :, w].min():.1f} mm, "
                 f"{orientation_error[b, :, w].min():.3f} rad"
             )
         elif jump[b, k, w]:
-            reasons.append(f"joint jump over {config.max_joint_step} rad on {where} (arm would change branch)")
+            reasons.append(
+                f"joint jump over {config.max_joint_step} rad on {where} (arm would change branch)"
+            )
         elif table_hit[b, k, w]:
             reasons.append(f"arm collides with the table at {where}")
         elif object_hit[b, k, w]:
@@ -206,4 +236,3 @@ def lift_keyframe(palm: torch.Tensor, height: float) -> torch.Tensor:
     lifted = palm.clone()
     lifted[:, 2, 3] += height
     return lifted
-

@@ -52,7 +52,9 @@ class TableScene:
 
     def table_pose(self) -> np.ndarray:
         """(4, 4) world pose of the table box centre."""
-        return pose_matrix((self.object_xy[0], self.object_xy[1], self.table_top - self.table_size[2] / 2))
+        return pose_matrix(
+            (self.object_xy[0], self.object_xy[1], self.table_top - self.table_size[2] / 2)
+        )
 
 
 def _unit(vector, name: str) -> np.ndarray:
@@ -79,7 +81,9 @@ def mount_transform(
     if mount is not None:
         mount = np.asarray(mount, dtype=float)
         if mount.shape != (4, 4) or not np.all(np.isfinite(mount)):
-            raise ConfigError("hand mount must be a finite (4, 4) pose of the palm in the flange frame")
+            raise ConfigError(
+                "hand mount must be a finite (4, 4) pose of the palm in the flange frame"
+            )
         return mount
     fingers, facing = _unit(fingers_axis, "fingers_axis"), _unit(approach, "approach")
     facing = facing - fingers * float(facing @ fingers)
@@ -93,4 +97,3 @@ def mount_transform(
     pose = np.eye(4)
     pose[:3, :3] = palm_axes.T  # tool_from_palm rotation
     return pose
-

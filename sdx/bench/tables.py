@@ -24,7 +24,11 @@ TABLES_DIR = Path(__file__).resolve().parents[2] / "benchmarks" / "tables"
 """Where the built-in table specs live (the source tree's benchmarks/tables)."""
 STATS = ("mean", "rate", "objects_with_any", "count_of_total", "joint_std", "time_per_grasp")
 KINDS = ("methods", "funnel", "per_hand")
-FUNNEL_STAGES = (("grounded", "Grounded FC"), ("ik_valid", "IK-valid"), ("lift_admitted", "Lift-admitted"))
+FUNNEL_STAGES = (
+    ("grounded", "Grounded FC"),
+    ("ik_valid", "IK-valid"),
+    ("lift_admitted", "Lift-admitted"),
+)
 
 
 @dataclass(frozen=True)
@@ -61,11 +65,25 @@ def load_table_spec(path: Path) -> TableSpec:
         raw = yaml.safe_load(Path(path).read_text())
     except (OSError, yaml.YAMLError) as error:
         raise ConfigError(f"table spec {path} could not be read ({error}).") from error
-    allowed = {"name", "title", "kind", "methods", "hands", "method", "hand", "columns", "caption", "paper",
-               "labels", "variants"}
+    allowed = {
+        "name",
+        "title",
+        "kind",
+        "methods",
+        "hands",
+        "method",
+        "hand",
+        "columns",
+        "caption",
+        "paper",
+        "labels",
+        "variants",
+    }
     unknown = set(raw) - allowed
     if unknown:
-        raise ConfigError(f"{path}: unknown key {sorted(unknown)[0]!r}; allowed: {', '.join(sorted(allowed))}.")
+        raise ConfigError(
+            f"{path}: unknown key {sorted(unknown)[0]!r}; allowed: {', '.join(sorted(allowed))}."
+        )
     kind = raw.get("kind", "methods")
     if kind not in KINDS:
         raise ConfigError(f"{path}: `kind` is {kind!r}; use one of {', '.join(KINDS)}.")
@@ -73,19 +91,36 @@ def load_table_spec(path: Path) -> TableSpec:
     for i, c in enumerate(raw.get("columns", [])):
         stat = c.get("stat", "mean")
         if stat not in STATS:
-            raise ConfigError(f"{path}: `columns[{i}].stat` is {stat!r}; use one of {', '.join(STATS)}.")
-        columns.append(Column(c["key"], c["header"], stat, c.get("format", "{:.3f}"), c.get("from", "records")))
+            raise ConfigError(
+                f"{path}: `columns[{i}].stat` is {stat!r}; use one of {', '.join(STATS)}."
+            )
+        columns.append(
+            Column(c["key"], c["header"], stat, c.get("format", "{:.3f}"), c.get("from", "records"))
+        )
     rows = raw.get("hands") if kind == "per_hand" else raw.get("methods")
     if not rows:
-        raise ConfigError(f"{path}: a table needs `{'hands' if kind == 'per_hand' else 'methods'}`.")
-    return TableSpec(name=raw["name"], title=raw.get("title", raw["name"]), kind=kind, rows=tuple(rows),
-                     columns=tuple(columns), caption=" ".join(str(raw.get("caption", "")).split()),
-                     paper=raw.get("paper") or {}, labels=raw.get("labels") or {},
-                     variants=raw.get("variants") or {}, hand=raw.get("hand"), method=raw.get("method"))
+        raise ConfigError(
+            f"{path}: a table needs `{'hands' if kind == 'per_hand' else 'methods'}`."
+        )
+    return TableSpec(
+        name=raw["name"],
+        title=raw.get("title", raw["name"]),
+        kind=kind,
+        rows=tuple(rows),
+        columns=tuple(columns),
+        caption=" ".join(str(raw.get("caption", "")).split()),
+        paper=raw.get("paper") or {},
+        labels=raw.get("labels") or {},
+        variants=raw.get("variants") or {},
+        hand=raw.get("hand"),
+        method=raw.get("method"),
+    )
 
 
 def builtin_tables() -> dict[str, TableSpec]:
-    return {spec.name: spec for spec in (load_table_spec(p) for p in sorted(TABLES_DIR.glob("*.yaml")))}
+    return {
+        spec.name: spec for spec in (load_table_spec(p) for p in sorted(TABLES_DIR.glob("*.yaml")))
+    }
 
 
 # ---------------------------------------------------------------------------- statistics
@@ -100,11 +135,17 @@ def column_value(column: Column, batches: list, spec_obj: Any = None) -> Any:
     """The measured value of one column over a row's result batches (None when not measured)."""
     if column.source == "spec":
         value = getattr(spec_obj, column.key, None)
-        return None if value is None else ("yes" if value is True else "no" if value is False else value)
+        return (
+            None
+            if value is None
+            else ("yes" if value is True else "no" if value is False else value)
+        )
     if not batches:
         return None
     if column.stat == "joint_std":
-        return float(np.mean([b.grasp_joints.double().std(0).mean().item() for b in batches if len(b) > 1]))
+        return float(
+            np.mean([b.grasp_joints.double().std(0).mean().item() for b in batches if len(b) > 1])
+        )
     if column.stat == "time_per_grasp":
         total = sum(b.meta.get("time_total_s", np.nan) for b in batches)
         return total / max(sum(len(b) for b in batches), 1)
@@ -126,7 +167,11 @@ def funnel_values(batches: list) -> dict[str, Any]:
         return {}
     grounded = fc.astype(bool)
     total, n_grounded = len(fc), int(grounded.sum())
-    out = {"candidates": total, "grounded_count": n_grounded, "grounded": n_grounded / total if total else None}
+    out = {
+        "candidates": total,
+        "grounded_count": n_grounded,
+        "grounded": n_grounded / total if total else None,
+    }
     for key, record in (("ik_valid", "a_ik"), ("lift_admitted", "admitted")):
         values = _concat(batches, record)
         if values is None:
@@ -157,8 +202,12 @@ class Table:
         return f"{self.title}\n{format_table(self.headers, self._cells())}\n{self.caption}"
 
     def markdown(self) -> str:
-        lines = [f"**{self.title}**", "", "| " + " | ".join(self.headers) + " |",
-                 "|" + "---|" * len(self.headers)]
+        lines = [
+            f"**{self.title}**",
+            "",
+            "| " + " | ".join(self.headers) + " |",
+            "|" + "---|" * len(self.headers),
+        ]
         lines += ["| " + " | ".join(row) + " |" for row in self._cells()]
         return "\n".join(lines + ["", self.caption, ""])
 
@@ -170,25 +219,57 @@ class Table:
         return buffer.getvalue()
 
     def json(self) -> str:
-        return json.dumps({"table": self.spec.name, "title": self.title, "caption": self.caption,
-                           "headers": self.headers, "rows": self.rows}, indent=2, default=str)
+        return json.dumps(
+            {
+                "table": self.spec.name,
+                "title": self.title,
+                "caption": self.caption,
+                "headers": self.headers,
+                "rows": self.rows,
+            },
+            indent=2,
+            default=str,
+        )
 
     def latex(self) -> str:
         def esc(s: str) -> str:
-            return s.replace("\\", "\\textbackslash{}").replace("%", "\\%").replace("&", "\\&").replace("_", "\\_") \
-                .replace("#", "\\#").replace("∧", "$\\wedge$").replace("≤", "$\\le$")
+            return (
+                s.replace("\\", "\\textbackslash{}")
+                .replace("%", "\\%")
+                .replace("&", "\\&")
+                .replace("_", "\\_")
+                .replace("#", "\\#")
+                .replace("∧", "$\\wedge$")
+                .replace("≤", "$\\le$")
+            )
 
-        lines = ["\\begin{table}[t]", "\\centering", f"\\begin{{tabular}}{{l{'r' * (len(self.headers) - 1)}}}",
-                 "\\toprule", " & ".join(esc(h) for h in self.headers) + " \\\\", "\\midrule"]
+        lines = [
+            "\\begin{table}[t]",
+            "\\centering",
+            f"\\begin{{tabular}}{{l{'r' * (len(self.headers) - 1)}}}",
+            "\\toprule",
+            " & ".join(esc(h) for h in self.headers) + " \\\\",
+            "\\midrule",
+        ]
         lines += [" & ".join(esc(c) for c in row) + " \\\\" for row in self._cells()]
-        lines += ["\\bottomrule", "\\end{tabular}", f"\\caption{{{esc(self.title)}. {esc(self.caption)}}}",
-                  "\\end{table}", ""]
+        lines += [
+            "\\bottomrule",
+            "\\end{tabular}",
+            f"\\caption{{{esc(self.title)}. {esc(self.caption)}}}",
+            "\\end{table}",
+            "",
+        ]
         return "\n".join(lines)
 
     def write(self, folder: Path) -> list[Path]:
         folder.mkdir(parents=True, exist_ok=True)
         written = []
-        for ext, text in (("md", self.markdown()), ("csv", self.csv()), ("json", self.json()), ("tex", self.latex())):
+        for ext, text in (
+            ("md", self.markdown()),
+            ("csv", self.csv()),
+            ("json", self.json()),
+            ("tex", self.latex()),
+        ):
             path = folder / f"{self.spec.name}.{ext}"
             path.write_text(text)
             written.append(path)
@@ -219,38 +300,65 @@ def _format_paper(column: Column, value: Any) -> Any:
     return column.format.format(value)
 
 
-def build_table(spec: TableSpec, results: dict[str, list], context: dict[str, Any],
-                specs: dict[str, Any] | None = None, missing: dict[str, str] | None = None) -> Table:
+def build_table(
+    spec: TableSpec,
+    results: dict[str, list],
+    context: dict[str, Any],
+    specs: dict[str, Any] | None = None,
+    missing: dict[str, str] | None = None,
+) -> Table:
     """Fill `spec` from `results` (row name -> result batches). `missing` explains rows not run."""
     specs, missing = specs or {}, missing or {}
     paper_rows = spec.paper.get("rows", {})
     label = spec.labels.get
     if spec.kind == "funnel":
-        headers = ["Method", "Candidates"] + [f"{title}" for _, title in FUNNEL_STAGES] + \
-                  [f"{title} (paper)" for _, title in FUNNEL_STAGES]
+        headers = (
+            ["Method", "Candidates"]
+            + [f"{title}" for _, title in FUNNEL_STAGES]
+            + [f"{title} (paper)" for _, title in FUNNEL_STAGES]
+        )
         rows = []
         for name in spec.rows:
             values = funnel_values(results.get(name, []))
-            measured = [missing.get(name, "not run")] * 3 if not values else [
-                _count_rate(values, key) for key, _ in FUNNEL_STAGES]
+            measured = (
+                [missing.get(name, "not run")] * 3
+                if not values
+                else [_count_rate(values, key) for key, _ in FUNNEL_STAGES]
+            )
             paper = paper_rows.get(name, {})
-            rows.append([label(name, name), values.get("candidates", "—")] + measured +
-                        [f"{100 * paper[k]:.1f}%" if k in paper else "—" for k, _ in FUNNEL_STAGES])
+            rows.append(
+                [label(name, name), values.get("candidates", "—")]
+                + measured
+                + [f"{100 * paper[k]:.1f}%" if k in paper else "—" for k, _ in FUNNEL_STAGES]
+            )
     else:
         measured_cols = [c for c in spec.columns if c.source == "records"]
         spec_cols = [c for c in spec.columns if c.source == "spec"]
         first = "Hand" if spec.kind == "per_hand" else "Method"
-        headers = [first] + [c.header for c in spec_cols] + [c.header for c in measured_cols] + \
-                  [f"{c.header} (paper)" for c in measured_cols]
+        headers = (
+            [first]
+            + [c.header for c in spec_cols]
+            + [c.header for c in measured_cols]
+            + [f"{c.header} (paper)" for c in measured_cols]
+        )
         rows = []
         for name in spec.rows:
             batches = results.get(name, [])
-            ours = [_format_measured(c, column_value(c, batches)) for c in measured_cols] if batches else \
-                [missing.get(name, "not run")] * len(measured_cols)
+            ours = (
+                [_format_measured(c, column_value(c, batches)) for c in measured_cols]
+                if batches
+                else [missing.get(name, "not run")] * len(measured_cols)
+            )
             paper = paper_rows.get(name, {})
-            spec_values = [column_value(c, [], specs.get(name)) or paper.get(c.key) for c in spec_cols]
-            rows.append([label(name, paper.get("label", name) if spec.kind == "per_hand" else name)] + spec_values
-                        + ours + [_format_paper(c, paper.get(c.key)) for c in measured_cols])
+            spec_values = [
+                column_value(c, [], specs.get(name)) or paper.get(c.key) for c in spec_cols
+            ]
+            rows.append(
+                [label(name, paper.get("label", name) if spec.kind == "per_hand" else name)]
+                + spec_values
+                + ours
+                + [_format_paper(c, paper.get(c.key)) for c in measured_cols]
+            )
     caption = _fill(spec.caption, context)
     source = spec.paper.get("source")
     if source:

@@ -18,6 +18,8 @@ from sdx.errors import UserError
 COMMAND_MODULES = (
     "plugins",
     "hands",
+    "objects",
+    "metrics",
     "simulators",
     "generators",
     "synth",

@@ -15,7 +15,9 @@ def format_table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     return "\n".join(lines)
 
 
-def emit(args, headers: Sequence[str], rows: Sequence[Sequence[Any]], records: list[dict] | None = None) -> None:
+def emit(
+    args, headers: Sequence[str], rows: Sequence[Sequence[Any]], records: list[dict] | None = None
+) -> None:
     """Print rows as a table, or as JSON records when `args.json` is set."""
     if getattr(args, "json", False):
         records = records if records is not None else [dict(zip(headers, row)) for row in rows]

@@ -8,8 +8,11 @@ from sdx.registry import GROUP_NOUNS, find_plugins, load_record
 
 
 def add_parser(subparsers) -> None:
-    p = subparsers.add_parser("plugins", help="list hand, simulator and generator plugins",
-                              description="List every plugin found through the sdx entry-point groups.")
+    p = subparsers.add_parser(
+        "plugins",
+        help="list hand, simulator and generator plugins",
+        description="List every plugin found through the sdx entry-point groups.",
+    )
     p.add_argument("--json", action="store_true", help="print JSON records")
     p.set_defaults(func=run)
 
@@ -26,8 +29,15 @@ def plugin_rows(group: str) -> list[dict]:
                     load_record(record)
                 except UserError as error:
                     status = f"unavailable: {error}"
-            rows.append({"kind": GROUP_NOUNS[group], "name": name, "distribution": record.distribution,
-                         "version": record.version, "status": status})
+            rows.append(
+                {
+                    "kind": GROUP_NOUNS[group],
+                    "name": name,
+                    "distribution": record.distribution,
+                    "version": record.version,
+                    "status": status,
+                }
+            )
     return rows
 
 

@@ -18,8 +18,11 @@ DATA_HELP = (
 
 
 def add_parser(subparsers) -> None:
-    p = subparsers.add_parser("prior", help="train, sample and evaluate the human pre-grasp prior",
-                              description="Train, sample and evaluate the human pre-grasp prior (a DDPM).")
+    p = subparsers.add_parser(
+        "prior",
+        help="train, sample and evaluate the human pre-grasp prior",
+        description="Train, sample and evaluate the human pre-grasp prior (a DDPM).",
+    )
     sub = p.add_subparsers(dest="prior_command", metavar="SUBCOMMAND", required=True)
 
     data = sub.add_parser("data", help="write the synthetic training set to an .npz")
@@ -31,11 +34,18 @@ def add_parser(subparsers) -> None:
     train = sub.add_parser("train", help="train a prior checkpoint on CPU")
     train.add_argument("--data", required=True, help=DATA_HELP)
     _synthetic_options(train)
-    train.add_argument("--mano", type=Path, help="MANO_RIGHT.pkl (or .npz with J_regressor), for grab: data")
+    train.add_argument(
+        "--mano", type=Path, help="MANO_RIGHT.pkl (or .npz with J_regressor), for grab: data"
+    )
     train.add_argument("--steps", type=int, default=None, help="optimizer steps (default: 6000)")
     train.add_argument("--threads", type=int, default=2, help="torch CPU threads (default: 2)")
     train.add_argument("--save-data", type=Path, help="also write the training set to this .npz")
-    train.add_argument("--out", type=Path, required=True, help="checkpoint to write (its card goes beside it as .json)")
+    train.add_argument(
+        "--out",
+        type=Path,
+        required=True,
+        help="checkpoint to write (its card goes beside it as .json)",
+    )
     train.set_defaults(func=run_train)
 
     sample = sub.add_parser("sample", help="draw pre-contact human hands for every object of a set")
@@ -43,14 +53,25 @@ def add_parser(subparsers) -> None:
     sample.add_argument("--n", type=int, default=16, help="samples per object (default: 16)")
     sample.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
     sample.add_argument("--limit", type=int, help="only the first K objects of the set")
-    sample.add_argument("--checkpoint", type=Path, help="prior checkpoint (default: the one shipped with sdx)")
+    sample.add_argument(
+        "--checkpoint", type=Path, help="prior checkpoint (default: the one shipped with sdx)"
+    )
     sample.add_argument("--out", type=Path, required=True, help="the .npz to write")
     sample.set_defaults(func=run_sample)
 
-    ev = sub.add_parser("eval", help="penetration, approach agreement and diversity on seen and held-out classes")
-    ev.add_argument("--checkpoint", type=Path, help="prior checkpoint (default: the one shipped with sdx)")
-    ev.add_argument("--objects", default="sdx-25", help="object set to evaluate on (default: sdx-25)")
-    ev.add_argument("--held-out", help="comma-separated held-out classes (default: those in the checkpoint card)")
+    ev = sub.add_parser(
+        "eval", help="penetration, approach agreement and diversity on seen and held-out classes"
+    )
+    ev.add_argument(
+        "--checkpoint", type=Path, help="prior checkpoint (default: the one shipped with sdx)"
+    )
+    ev.add_argument(
+        "--objects", default="sdx-25", help="object set to evaluate on (default: sdx-25)"
+    )
+    ev.add_argument(
+        "--held-out",
+        help="comma-separated held-out classes (default: those in the checkpoint card)",
+    )
     ev.add_argument("--n", type=int, default=32, help="samples per object (default: 32)")
     ev.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
     ev.add_argument("--limit", type=int, help="only the first K objects of the set")
@@ -62,11 +83,18 @@ def add_parser(subparsers) -> None:
 def _synthetic_options(p) -> None:
     from sdx.human.training import DEFAULT_HELD_OUT_CLASSES, DEFAULT_PER_OBJECT
 
-    p.add_argument("--per-object", type=int, default=DEFAULT_PER_OBJECT,
-                   help=f"synthetic pre-grasps per object (default: {DEFAULT_PER_OBJECT})")
+    p.add_argument(
+        "--per-object",
+        type=int,
+        default=DEFAULT_PER_OBJECT,
+        help=f"synthetic pre-grasps per object (default: {DEFAULT_PER_OBJECT})",
+    )
     p.add_argument("--seed", type=int, default=0, help="seed of data and training (default: 0)")
-    p.add_argument("--exclude-classes", default=",".join(DEFAULT_HELD_OUT_CLASSES),
-                   help="comma-separated classes left out for evaluation (default: %(default)s; '' for none)")
+    p.add_argument(
+        "--exclude-classes",
+        default=",".join(DEFAULT_HELD_OUT_CLASSES),
+        help="comma-separated classes left out for evaluation (default: %(default)s; '' for none)",
+    )
 
 
 def _classes(text: str | None) -> tuple[str, ...]:
@@ -92,7 +120,11 @@ def _synthetic_data(set_name: str, args):
     excluded = _classes(args.exclude_classes)
     objects = _load_objects(set_name)
     return synthetic_set(
-        objects, args.per_object, seed=args.seed, exclude_classes=excluded, progress=_progress,
+        objects,
+        args.per_object,
+        seed=args.seed,
+        exclude_classes=excluded,
+        progress=_progress,
         meta={"object_set": set_name},
     )
 
@@ -100,7 +132,9 @@ def _synthetic_data(set_name: str, args):
 def run_data(args) -> int:
     data = _synthetic_data(args.objects, args)
     data.save(args.out)
-    print(f"wrote {len(data)} synthetic pre-grasps of {len(data.clouds)} objects to {args.out} (sha256 {data.digest()[:12]})")
+    print(
+        f"wrote {len(data)} synthetic pre-grasps of {len(data.clouds)} objects to {args.out} (sha256 {data.digest()[:12]})"
+    )
     return 0
 
 
@@ -114,13 +148,17 @@ def _resolve_data(args):
         return _synthetic_data(rest or "sdx-312", args), spec
     if kind == "grab":
         if args.mano is None:
-            raise UserError("--data grab:DIR needs --mano PATH (MANO_RIGHT.pkl from mano.is.tue.mpg.de) for the hand joints.")
+            raise UserError(
+                "--data grab:DIR needs --mano PATH (MANO_RIGHT.pkl from mano.is.tue.mpg.de) for the hand joints."
+            )
         return recorded_set(datasets.load_grab(rest, args.mano), "grab", seed=args.seed), spec
     if kind == "contactpose":
         return recorded_set(datasets.load_contactpose(rest), "contactpose", seed=args.seed), spec
     if spec.endswith(".npz"):
         return PregraspSet.load(spec), spec
-    raise UserError(f"--data {spec!r} is not one of synthetic[:SET], grab:DIR, contactpose:DIR or FILE.npz.")
+    raise UserError(
+        f"--data {spec!r} is not one of synthetic[:SET], grab:DIR, contactpose:DIR or FILE.npz."
+    )
 
 
 def run_train(args) -> int:
@@ -138,32 +176,59 @@ def run_train(args) -> int:
     data_seconds = time.perf_counter() - started
     if args.save_data:
         data.save(args.save_data)
-    train = TrainConfig(seed=args.seed, threads=args.threads, **({"steps": args.steps} if args.steps else {}))
+    train = TrainConfig(
+        seed=args.seed, threads=args.threads, **({"steps": args.steps} if args.steps else {})
+    )
     config = PriorConfig()
-    command = "sdx prior " + " ".join(sys.argv[2:]) if len(sys.argv) > 2 and sys.argv[1] == "prior" else None
+    command = (
+        "sdx prior " + " ".join(sys.argv[2:])
+        if len(sys.argv) > 2 and sys.argv[1] == "prior"
+        else None
+    )
     card = {
         "sdx_version": __version__,
         "torch_version": torch.__version__,
         "python": platform.python_version(),
         "command": command,
         "data": {
-            "spec": spec, "source": data.source, "samples": len(data), "objects": len(data.clouds),
-            "classes": sorted(set(data.classes.values())), "sha256": data.digest(), "meta": data.meta,
-            "held_out_classes": list(_classes(args.exclude_classes)) if data.source == "synthetic" else [],
+            "spec": spec,
+            "source": data.source,
+            "samples": len(data),
+            "objects": len(data.clouds),
+            "classes": sorted(set(data.classes.values())),
+            "sha256": data.digest(),
+            "meta": data.meta,
+            "held_out_classes": list(_classes(args.exclude_classes))
+            if data.source == "synthetic"
+            else [],
         },
         "prior_config": dataclasses.asdict(config),
         "train_config": dataclasses.asdict(train),
     }
-    print(f"training on {len(data)} {data.source} pre-grasps of {len(data.clouds)} objects "
-          f"(data took {data_seconds:.0f} s)", file=sys.stderr)
-    model, report = train_prior(data, config, train, card=card,
-                                progress=lambda step, loss: print(f"  step {step}: L_diff {loss:.4f}", file=sys.stderr))
-    model.card["training"] = {"seconds": round(report.seconds, 1), "data_seconds": round(data_seconds, 1),
-                              "final_loss": round(report.final_loss, 5), "steps": report.steps,
-                              "cpu_threads": train.threads}
+    print(
+        f"training on {len(data)} {data.source} pre-grasps of {len(data.clouds)} objects "
+        f"(data took {data_seconds:.0f} s)",
+        file=sys.stderr,
+    )
+    model, report = train_prior(
+        data,
+        config,
+        train,
+        card=card,
+        progress=lambda step, loss: print(f"  step {step}: L_diff {loss:.4f}", file=sys.stderr),
+    )
+    model.card["training"] = {
+        "seconds": round(report.seconds, 1),
+        "data_seconds": round(data_seconds, 1),
+        "final_loss": round(report.final_loss, 5),
+        "steps": report.steps,
+        "cpu_threads": train.threads,
+    }
     path = model.save(args.out)
-    print(f"wrote {path} ({path.stat().st_size / 1e6:.2f} MB) after {report.seconds:.0f} s of training; "
-          f"final L_diff {report.final_loss:.4f}")
+    print(
+        f"wrote {path} ({path.stat().st_size / 1e6:.2f} MB) after {report.seconds:.0f} s of training; "
+        f"final L_diff {report.final_loss:.4f}"
+    )
     return 0
 
 
@@ -191,13 +256,20 @@ def run_sample(args) -> int:
     args.out.parent.mkdir(parents=True, exist_ok=True)
     np.savez_compressed(
         args.out,
-        object_ids=np.array(ids), wrist=np.concatenate(wrists), angles=np.concatenate(angles),
-        keypoints=np.concatenate(keypoints), approach=np.concatenate(approaches),
-        source=np.array(prior.source), seed=np.array(args.seed), object_set=np.array(args.objects),
+        object_ids=np.array(ids),
+        wrist=np.concatenate(wrists),
+        angles=np.concatenate(angles),
+        keypoints=np.concatenate(keypoints),
+        approach=np.concatenate(approaches),
+        source=np.array(prior.source),
+        seed=np.array(args.seed),
+        object_set=np.array(args.objects),
         checkpoint=np.array(str(args.checkpoint or "default")),
     )
-    print(f"wrote {len(ids)} pre-contact hands ({args.n} per object, {len(objects)} objects, "
-          f"source: {prior.source}) to {args.out}")
+    print(
+        f"wrote {len(ids)} pre-contact hands ({args.n} per object, {len(objects)} objects, "
+        f"source: {prior.source}) to {args.out}"
+    )
     return 0
 
 
@@ -205,7 +277,11 @@ def run_eval(args) -> int:
     from sdx.human.evaluation import evaluate_prior
 
     prior = _load_prior(args.checkpoint)
-    held_out = _classes(args.held_out) if args.held_out is not None else tuple(prior.card.get("data", {}).get("held_out_classes", []))
+    held_out = (
+        _classes(args.held_out)
+        if args.held_out is not None
+        else tuple(prior.card.get("data", {}).get("held_out_classes", []))
+    )
     objects = _load_objects(args.objects, args.limit)
     result = evaluate_prior(prior, objects, held_out, n=args.n, seed=args.seed)
     result["checkpoint"] = str(args.checkpoint or "default")
@@ -214,11 +290,17 @@ def run_eval(args) -> int:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(json.dumps(result, indent=2) + "\n")
     metrics = [
-        ("keypoint_penetration_share", "{:.1%}"), ("tissue_penetration_share", "{:.1%}"),
-        ("approach_error_deg_mean", "{:.1f}"), ("approach_within_30deg", "{:.1%}"),
-        ("approach_coverage_deg_mean", "{:.1f}"), ("palm_gap_mm_mean", "{:.1f}"),
-        ("joint_std_rad", "{:.3f}"), ("translation_std_mm", "{:.1f}"), ("pca5_explained", "{:.3f}"),
-        ("plausible_share", "{:.1%}"), ("random_approach_error_deg_mean", "{:.1f}"),
+        ("keypoint_penetration_share", "{:.1%}"),
+        ("tissue_penetration_share", "{:.1%}"),
+        ("approach_error_deg_mean", "{:.1f}"),
+        ("approach_within_30deg", "{:.1%}"),
+        ("approach_coverage_deg_mean", "{:.1f}"),
+        ("palm_gap_mm_mean", "{:.1f}"),
+        ("joint_std_rad", "{:.3f}"),
+        ("translation_std_mm", "{:.1f}"),
+        ("pca5_explained", "{:.3f}"),
+        ("plausible_share", "{:.1%}"),
+        ("random_approach_error_deg_mean", "{:.1f}"),
     ]
     rows, records = [], []
     for split, block in result["summary"].items():
@@ -226,10 +308,25 @@ def run_eval(args) -> int:
             values = block[who]
             record = {"split": split, "hands": who, "objects": block["objects"], **values}
             records.append(record)
-            rows.append([split, who, block["objects"]] + [
-                fmt.format(values[m]) if m in values else "-" for m, fmt in metrics
-            ])
-    headers = ["split", "hands", "objects", "kp pen", "tissue pen", "appr err°", "≤30°", "cover°",
-               "palm gap mm", "joint std", "transl std mm", "PCA5", "plausible", "random appr°"]
+            rows.append(
+                [split, who, block["objects"]]
+                + [fmt.format(values[m]) if m in values else "-" for m, fmt in metrics]
+            )
+    headers = [
+        "split",
+        "hands",
+        "objects",
+        "kp pen",
+        "tissue pen",
+        "appr err°",
+        "≤30°",
+        "cover°",
+        "palm gap mm",
+        "joint std",
+        "transl std mm",
+        "PCA5",
+        "plausible",
+        "random appr°",
+    ]
     emit(args, headers, rows, records)
     return 0

@@ -7,8 +7,11 @@ from sdx.errors import UserError
 
 
 def add_parser(subparsers) -> None:
-    p = subparsers.add_parser("simulators", help="list simulator plugins",
-                              description="List the installed simulator plugins (entry points in sdx.simulators).")
+    p = subparsers.add_parser(
+        "simulators",
+        help="list simulator plugins",
+        description="List the installed simulator plugins (entry points in sdx.simulators).",
+    )
     sub = p.add_subparsers(dest="simulators_command", metavar="SUBCOMMAND", required=True)
     ls = sub.add_parser("list", help="every installed simulator with its protocols and status")
     ls.add_argument("--json", action="store_true", help="print JSON records")
@@ -23,7 +26,12 @@ def run_list(args) -> int:
     rows, records = [], []
     for name, found in find_plugins("sdx.simulators").items():
         record = found[0]
-        item = {"name": name, "protocols": "-", "description": "", "source": f"{record.distribution} {record.version}"}
+        item = {
+            "name": name,
+            "protocols": "-",
+            "description": "",
+            "source": f"{record.distribution} {record.version}",
+        }
         try:
             if len(found) > 1:
                 raise UserError("provided by " + " and ".join(r.distribution for r in found))
@@ -31,7 +39,9 @@ def run_list(args) -> int:
             item["description"] = spec.description
             missing = missing_requirements(spec)
             if missing:
-                raise UserError(f"needs {', '.join(missing)} (pip install {' '.join(PIP_NAMES.get(m, m) for m in missing)})")
+                raise UserError(
+                    f"needs {', '.join(missing)} (pip install {' '.join(PIP_NAMES.get(m, m) for m in missing)})"
+                )
             # The factory is the simulator class; its `protocols` says what `run` accepts.
             protocols = getattr(_resolve(spec.factory), "protocols", ())
             item["protocols"] = ", ".join(protocols) or "-"

@@ -9,16 +9,23 @@ from sdx.errors import UserError
 
 
 def add_parser(subparsers) -> None:
-    p = subparsers.add_parser("synth", help="synthesize grasps with one method on an object set",
-                              description="Synthesize, ground and evaluate grasps for one hand and one method; "
-                                          "one result file per object in RUNDIR/results/METHOD/.")
+    p = subparsers.add_parser(
+        "synth",
+        help="synthesize grasps with one method on an object set",
+        description="Synthesize, ground and evaluate grasps for one hand and one method; "
+        "one result file per object in RUNDIR/results/METHOD/.",
+    )
     p.add_argument("--hand", required=True, help="hand plugin name or path to a hand.yaml")
     p.add_argument("--method", required=True, help="generator name (see `sdx generators list`)")
-    p.add_argument("--objects", default="sdx-25", help="object set name or folder (default: sdx-25)")
+    p.add_argument(
+        "--objects", default="sdx-25", help="object set name or folder (default: sdx-25)"
+    )
     p.add_argument("--n", type=int, default=240, help="candidates per object (default: 240)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     p.add_argument("--out", type=Path, required=True, help="run folder")
-    p.add_argument("--resume", action="store_true", help="continue a run folder written with the same options")
+    p.add_argument(
+        "--resume", action="store_true", help="continue a run folder written with the same options"
+    )
     p.add_argument("--limit", type=int, default=None, help="only the first N objects of the set")
     p.set_defaults(func=run)
 
@@ -30,8 +37,14 @@ def run(args) -> int:
         raise UserError(f"--n must be a positive number of candidates, got {args.n}.")
     if args.limit is not None and args.limit <= 0:
         raise UserError(f"--limit must be positive, got {args.limit}.")
-    job = SynthJob(hand=args.hand, method=args.method, objects=args.objects, n=args.n, seed=args.seed,
-                   limit=args.limit)
+    job = SynthJob(
+        hand=args.hand,
+        method=args.method,
+        objects=args.objects,
+        n=args.n,
+        seed=args.seed,
+        limit=args.limit,
+    )
     summary = run_synth(job, args.out, resume=args.resume, progress=sys.stderr)
     print(summary.table())
     return 0

@@ -37,7 +37,13 @@ def _ground(*args, **kwargs) -> Refined:
     return ground(*args, **kwargs)
 
 
-SEEDERS: dict[str, Callable[..., Seeds]] = {"hull": hull_seeds}
+def _human_prior(*args, **kwargs) -> Seeds:
+    from sdx.generation.human_seeds import human_prior_seeds
+
+    return human_prior_seeds(*args, **kwargs)
+
+
+SEEDERS: dict[str, Callable[..., Seeds]] = {"hull": hull_seeds, "human_prior": _human_prior}
 REFINERS: dict[str, Callable[..., Refined]] = {"ground": _ground, "none": _no_refinement}
 
 
@@ -49,9 +55,13 @@ def resolve_component(kind: str, name: str, table: dict[str, Callable]) -> Calla
         try:
             return getattr(importlib.import_module(module), attribute)
         except (ImportError, AttributeError) as error:
-            raise PluginError(f"{kind} {name!r} could not be imported ({error}); check the generator plugin.") from error
-    raise PluginError(f"unknown {kind} {name!r}; built-in {kind}s: {', '.join(sorted(table))}, "
-                      "or name one as 'module:function'.")
+            raise PluginError(
+                f"{kind} {name!r} could not be imported ({error}); check the generator plugin."
+            ) from error
+    raise PluginError(
+        f"unknown {kind} {name!r}; built-in {kind}s: {', '.join(sorted(table))}, "
+        "or name one as 'module:function'."
+    )
 
 
 def derive_seed(seed: int, *parts: str) -> int:
@@ -65,7 +75,9 @@ def synthesize(hand, obj, spec, n: int, seed: int = 0) -> GraspBatch:
     if n <= 0:
         raise UserError(f"--n must be a positive number of candidates, got {n}.")
     if len(obj.surface_points) == 0:
-        raise UserError(f"object {obj.id} has no surface samples; check its mesh with `sdx objects check`.")
+        raise UserError(
+            f"object {obj.id} has no surface samples; check its mesh with `sdx objects check`."
+        )
     seeder = resolve_component("seeder", spec.seeder, SEEDERS)
     refiner = resolve_component("refiner", spec.refiner, REFINERS)
     generator = torch.Generator().manual_seed(derive_seed(seed, spec.name, hand.name, obj.id))
@@ -75,12 +87,25 @@ def synthesize(hand, obj, spec, n: int, seed: int = 0) -> GraspBatch:
     refined = refiner(hand, obj, seeds, generator, **spec.params.get("refiner", {}))
     done = time.perf_counter()
     batch = GraspBatch(
-        hand=hand.name, object_id=obj.id, method=spec.name, joint_names=tuple(hand.joint_names),
-        grasp_wrist=refined.wrist, grasp_joints=hand.joints_from_actuated(refined.actuated),
-        pregrasp_wrist=refined.pregrasp_wrist, pregrasp_joints=refined.pregrasp_joints,
-        squeeze_joints=refined.squeeze_joints, human_keypoints=seeds.human_keypoints,
-        meta={"seed": seed, "n": n, "seeder": spec.seeder, "refiner": spec.refiner, "params": spec.params,
-              "time_seed_s": seeded - start, "time_refine_s": done - seeded},
+        hand=hand.name,
+        object_id=obj.id,
+        method=spec.name,
+        joint_names=tuple(hand.joint_names),
+        grasp_wrist=refined.wrist,
+        grasp_joints=hand.joints_from_actuated(refined.actuated),
+        pregrasp_wrist=refined.pregrasp_wrist,
+        pregrasp_joints=refined.pregrasp_joints,
+        squeeze_joints=refined.squeeze_joints,
+        human_keypoints=seeds.human_keypoints,
+        meta={
+            "seed": seed,
+            "n": n,
+            "seeder": spec.seeder,
+            "refiner": spec.refiner,
+            "params": spec.params,
+            "time_seed_s": seeded - start,
+            "time_refine_s": done - seeded,
+        },
     )
     for name, values in refined.records.items():
         batch.set_record(name, values)

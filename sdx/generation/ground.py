@@ -52,7 +52,9 @@ def fingertip_groups(hand) -> list[torch.Tensor]:
     """Indices of the contact candidates on each fingertip link, one tensor per fingertip."""
     groups = []
     for link in hand.config.fingertips:
-        idx = torch.tensor([i for i, l in enumerate(hand.contact_links) if l == link], dtype=torch.long)
+        idx = torch.tensor(
+            [i for i, l in enumerate(hand.contact_links) if l == link], dtype=torch.long
+        )
         if len(idx):
             groups.append(idx)
     return groups
@@ -66,19 +68,31 @@ def choose_contacts(points: torch.Tensor, obj, groups: list[torch.Tensor]) -> to
     return torch.stack(chosen, dim=1)
 
 
-def ground(hand, obj, seeds: Seeds, generator: torch.Generator, config: GroundConfig | None = None,
-           **params) -> Refined:
+def ground(
+    hand,
+    obj,
+    seeds: Seeds,
+    generator: torch.Generator,
+    config: GroundConfig | None = None,
+    **params,
+) -> Refined:
     """Refine `seeds` on `obj`. Returns the grasp wrist (B,4,4), actuated (B,A), keyframes and the
     final energy terms per candidate."""
-    config = config or GroundConfig(**{k: v for k, v in params.items() if k in GroundConfig.__dataclass_fields__})
+    config = config or GroundConfig(
+        **{k: v for k, v in params.items() if k in GroundConfig.__dataclass_fields__}
+    )
     dtype = hand.dtype
     wrist0, z0 = seeds.wrist.to(dtype), seeds.actuated.to(dtype)
     t = wrist0[:, :3, 3].clone().requires_grad_(True)
     r = matrix_to_6d(wrist0[:, :3, :3]).clone().requires_grad_(True)
     z = z0.clone().requires_grad_(True)
-    optimizer = torch.optim.Adam([{"params": [t], "lr": config.lr_translation},
-                                  {"params": [r], "lr": config.lr_rotation},
-                                  {"params": [z], "lr": config.lr_joints}])
+    optimizer = torch.optim.Adam(
+        [
+            {"params": [t], "lr": config.lr_translation},
+            {"params": [r], "lr": config.lr_rotation},
+            {"params": [z], "lr": config.lr_joints},
+        ]
+    )
     groups = fingertip_groups(hand)
     idx = torch.randperm(obj.surface_points.shape[0], generator=generator)[: config.object_points]
     object_points = obj.surface_points[idx].to(dtype)
@@ -98,13 +112,19 @@ def ground(hand, obj, seeds: Seeds, generator: torch.Generator, config: GroundCo
         on_surface = contacts - d[..., None] * normals
         parts = {
             "contact": d.abs().sum(-1),
-            "collision": terms.hand_in_object(hand, state, obj) + terms.object_in_hand(hand, state, object_points),
+            "collision": terms.hand_in_object(hand, state, obj)
+            + terms.object_in_hand(hand, state, object_points),
             "self": terms.self_collision(hand, state),
             "fc": terms.balanced_wrench_energy(on_surface, normals),
             "reg": ((z - z0) ** 2).sum(-1) + 100 * ((t - wrist0[:, :3, 3]) ** 2).sum(-1),
         }
-        total = (config.w_contact * parts["contact"] + config.w_collision * parts["collision"]
-                 + config.w_self * parts["self"] + config.w_fc * parts["fc"] + config.w_reg * parts["reg"])
+        total = (
+            config.w_contact * parts["contact"]
+            + config.w_collision * parts["collision"]
+            + config.w_self * parts["self"]
+            + config.w_fc * parts["fc"]
+            + config.w_reg * parts["reg"]
+        )
         return total, parts, wrist
 
     for step in range(config.steps):

@@ -18,8 +18,14 @@ SQUEEZE_GAIN = 1.0
 """Squeeze = grasp + gain × (grasp − pregrasp), UltraDexGrasp's single-hand value."""
 
 
-def make_keyframes(hand, wrist: torch.Tensor, actuated: torch.Tensor, backoff: float = BACKOFF,
-                   open_fraction: float = OPEN_FRACTION, squeeze_gain: float = SQUEEZE_GAIN):
+def make_keyframes(
+    hand,
+    wrist: torch.Tensor,
+    actuated: torch.Tensor,
+    backoff: float = BACKOFF,
+    open_fraction: float = OPEN_FRACTION,
+    squeeze_gain: float = SQUEEZE_GAIN,
+):
     """(pregrasp wrist (B,4,4), pregrasp joints (B,dof), squeeze joints (B,dof)) for grasps
     wrist (B, 4, 4), actuated (B, A)."""
     open_z = hand.preset("open").to(actuated)

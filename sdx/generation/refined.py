@@ -25,8 +25,16 @@ class Refined:
     """Per-candidate values the refiner wants kept (final energy terms, iterations…)."""
 
     @classmethod
-    def from_grasps(cls, hand, wrist: torch.Tensor, actuated: torch.Tensor, records=None) -> Refined:
+    def from_grasps(
+        cls, hand, wrist: torch.Tensor, actuated: torch.Tensor, records=None
+    ) -> Refined:
         """Keyframes by the baseline rule for methods that make no pregrasp or squeeze (DESIGN.md §4)."""
         joints = hand.joints_from_actuated(actuated)
-        return cls(wrist, actuated, wrist.clone(), torch.clamp(PREGRASP_SCALE * joints, hand.lower, hand.upper),
-                   torch.clamp(SQUEEZE_SCALE * joints, hand.lower, hand.upper), records or {})
+        return cls(
+            wrist,
+            actuated,
+            wrist.clone(),
+            torch.clamp(PREGRASP_SCALE * joints, hand.lower, hand.upper),
+            torch.clamp(SQUEEZE_SCALE * joints, hand.lower, hand.upper),
+            records or {},
+        )

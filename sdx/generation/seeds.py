@@ -40,18 +40,27 @@ def palm_center(hand) -> torch.Tensor:
     return hand._contact_xyz[on_palm].mean(0)
 
 
-def aim_wrist(hand, target: torch.Tensor, approach: torch.Tensor, roll: torch.Tensor) -> torch.Tensor:
+def aim_wrist(
+    hand, target: torch.Tensor, approach: torch.Tensor, roll: torch.Tensor
+) -> torch.Tensor:
     """Palm poses (n, 4, 4) whose palm centre sits at `target` (n, 3), facing along `approach` (n, 3)
     (unit, toward the object), rolled by `roll` (n,) rad about that direction."""
     a_local = torch.as_tensor(hand.config.approach, dtype=target.dtype)
     f_local = torch.as_tensor(hand.config.fingers_axis, dtype=target.dtype)
     f_local = f_local - (f_local @ a_local) * a_local
     f_local = f_local / f_local.norm()
-    local = torch.stack([a_local, f_local, torch.linalg.cross(a_local, f_local)], dim=1)  # (3, 3) columns
+    local = torch.stack(
+        [a_local, f_local, torch.linalg.cross(a_local, f_local)], dim=1
+    )  # (3, 3) columns
     # World frame: approach, a perpendicular chosen from a fixed reference then rolled.
-    ref = torch.where((approach[:, 2:3].abs() < 0.9), torch.tensor([0.0, 0.0, 1.0], dtype=target.dtype),
-                      torch.tensor([1.0, 0.0, 0.0], dtype=target.dtype))
-    perp = torch.nn.functional.normalize(ref - (ref * approach).sum(-1, keepdim=True) * approach, dim=-1)
+    ref = torch.where(
+        (approach[:, 2:3].abs() < 0.9),
+        torch.tensor([0.0, 0.0, 1.0], dtype=target.dtype),
+        torch.tensor([1.0, 0.0, 0.0], dtype=target.dtype),
+    )
+    perp = torch.nn.functional.normalize(
+        ref - (ref * approach).sum(-1, keepdim=True) * approach, dim=-1
+    )
     perp = (axis_angle_matrix(approach, roll) @ perp[..., None]).squeeze(-1)
     world = torch.stack([approach, perp, torch.linalg.cross(approach, perp)], dim=2)  # (n, 3, 3)
     rotation = world @ local.T
@@ -59,9 +68,16 @@ def aim_wrist(hand, target: torch.Tensor, approach: torch.Tensor, roll: torch.Te
     return homogeneous(rotation, target - rotation @ center)
 
 
-def truncated_normal(mean: torch.Tensor, std: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor,
-                     n: int, generator: torch.Generator) -> torch.Tensor:
+def truncated_normal(
+    mean: torch.Tensor,
+    std: torch.Tensor,
+    lower: torch.Tensor,
+    upper: torch.Tensor,
+    n: int,
+    generator: torch.Generator,
+) -> torch.Tensor:
     """(n, D) samples of N(mean, std²) truncated to [lower, upper], by inverse-CDF sampling."""
+
     def cdf(x):
         return 0.5 * (1 + torch.erf((x - mean) / (std * math.sqrt(2))))
 
@@ -71,13 +87,28 @@ def truncated_normal(mean: torch.Tensor, std: torch.Tensor, lower: torch.Tensor,
     return torch.clamp(x, lower, upper)
 
 
-def hull_seeds(hand, obj, n: int, generator: torch.Generator, *, distance: tuple[float, float] = (0.05, 0.10),
-               jitter: float = math.pi / 6, joint_std: float = 0.1, hull_samples: int = 2048, **_) -> Seeds:
+def hull_seeds(
+    hand,
+    obj,
+    n: int,
+    generator: torch.Generator,
+    *,
+    distance: tuple[float, float] = (0.05, 0.10),
+    jitter: float = math.pi / 6,
+    joint_std: float = 0.1,
+    hull_samples: int = 2048,
+    inflation: float = 0.0,
+    lateral: float = 0.0,
+    **_,
+) -> Seeds:
     """Seeds on the object's convex hull.
 
-    distance: (low, high) m, palm-centre distance from the hull along its outward normal, uniform.
+    distance: (low, high) m, palm-centre distance from the (inflated) hull along its outward normal, uniform.
     jitter: max tilt (rad) of the approach away from the inward hull normal.
     joint_std: std of the truncated normal around the open preset, as a fraction of each joint's range.
+    inflation: m the hull is grown along its face normals before the distance is measured
+        (DexGraspNet 0.2, BODex 0.1); on a face this is the same as adding it to `distance`.
+    lateral: max offset (m) of the aim point across the approach, uniform per axis (BODex ±0.03).
     """
     if n <= 0:
         raise UserError(f"the number of candidates must be positive, got {n}.")
@@ -94,18 +125,33 @@ def hull_seeds(hand, obj, n: int, generator: torch.Generator, *, distance: tuple
     tilt = torch.rand(n, generator=generator, dtype=dtype) * jitter
     swing = torch.rand(n, generator=generator, dtype=dtype) * 2 * math.pi
     roll = torch.rand(n, generator=generator, dtype=dtype) * 2 * math.pi
-    d = distance[0] + torch.rand(n, generator=generator, dtype=dtype) * (distance[1] - distance[0])
+    d = (
+        inflation
+        + distance[0]
+        + torch.rand(n, generator=generator, dtype=dtype) * (distance[1] - distance[0])
+    )
     approach = -normal
-    ref = torch.where(approach[:, 2:3].abs() < 0.9, torch.tensor([0.0, 0.0, 1.0], dtype=dtype),
-                      torch.tensor([1.0, 0.0, 0.0], dtype=dtype))
+    ref = torch.where(
+        approach[:, 2:3].abs() < 0.9,
+        torch.tensor([0.0, 0.0, 1.0], dtype=dtype),
+        torch.tensor([1.0, 0.0, 0.0], dtype=dtype),
+    )
     axis = torch.nn.functional.normalize(torch.linalg.cross(approach, ref), dim=-1)
     axis = (axis_angle_matrix(approach, swing) @ axis[..., None]).squeeze(-1)
     approach = (axis_angle_matrix(axis, tilt) @ approach[..., None]).squeeze(-1)
-    wrist = aim_wrist(hand, p + normal * d[:, None], approach, roll)
+    target = p + normal * d[:, None]
+    if (
+        lateral > 0
+    ):  # drawn only when asked for, so the other parameter sets keep their random streams
+        offset = (2 * torch.rand(n, 3, generator=generator, dtype=dtype) - 1) * lateral
+        target = target + offset - (offset * approach).sum(-1, keepdim=True) * approach
+    wrist = aim_wrist(hand, target, approach, roll)
 
     open_z = hand.preset("open")
     std = joint_std * (hand.actuated_upper - hand.actuated_lower)
-    actuated = truncated_normal(open_z, std.clamp(min=1e-6), hand.actuated_lower, hand.actuated_upper, n, generator)
+    actuated = truncated_normal(
+        open_z, std.clamp(min=1e-6), hand.actuated_lower, hand.actuated_upper, n, generator
+    )
     return Seeds(wrist=wrist, actuated=actuated)
 
 

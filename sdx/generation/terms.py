@@ -18,8 +18,13 @@ def hand_in_object(hand, state, obj) -> torch.Tensor:
 
 def object_in_hand(hand, state, object_points: torch.Tensor) -> torch.Tensor:
     """(B,) Σ over object surface samples (M, 3) of their depth inside the hand's collision spheres (m)."""
-    gap = torch.cdist(object_points.to(state.sphere_centers.dtype)[None].expand(state.batch_size, -1, -1),
-                      state.sphere_centers) - hand.sphere_radii  # (B, M, K)
+    gap = (
+        torch.cdist(
+            object_points.to(state.sphere_centers.dtype)[None].expand(state.batch_size, -1, -1),
+            state.sphere_centers,
+        )
+        - hand.sphere_radii
+    )  # (B, M, K)
     return torch.relu(-gap.min(dim=-1).values).sum(-1)
 
 
@@ -37,7 +42,9 @@ def contact_distance(points: torch.Tensor, obj, mask: torch.Tensor | None = None
     return (d if mask is None else d * mask).sum(-1)
 
 
-def net_wrench_energy(points: torch.Tensor, normals: torch.Tensor, mask: torch.Tensor | None = None) -> torch.Tensor:
+def net_wrench_energy(
+    points: torch.Tensor, normals: torch.Tensor, mask: torch.Tensor | None = None
+) -> torch.Tensor:
     """(B,) DexGraspNet's E_fc = ‖nᵀG‖²: the squared net wrench of unit forces along the inward
     object normals at the contacts, G_i = [I₃; [p_i]×] (points (B, K, 3) relative to the object
     origin, outward normals (B, K, 3))."""
@@ -47,7 +54,9 @@ def net_wrench_energy(points: torch.Tensor, normals: torch.Tensor, mask: torch.T
     return (wrench * wrench).sum(-1)
 
 
-def joint_limit_violation(actuated: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor) -> torch.Tensor:
+def joint_limit_violation(
+    actuated: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor
+) -> torch.Tensor:
     """(B,) DexGraspNet's E_joints: Σ of how far each joint lies outside its limits (rad)."""
     return (torch.relu(actuated - upper) + torch.relu(lower - actuated)).sum(-1)
 
@@ -62,7 +71,9 @@ def _project_to_simplex(v: torch.Tensor) -> torch.Tensor:
     return torch.clamp(v - theta, min=0)
 
 
-def balanced_wrench_energy(points: torch.Tensor, normals: torch.Tensor, iterations: int = 30) -> torch.Tensor:
+def balanced_wrench_energy(
+    points: torch.Tensor, normals: torch.Tensor, iterations: int = 30
+) -> torch.Tensor:
     """(B,) min over force shares λ ≥ 0, Σλ = 1 of ‖Σ_i λ_i w_i‖², w_i the unit inward-normal wrench
     of contact i with torque divided by the grasp's characteristic length (mean contact distance
     from the contacts' centroid).
@@ -79,8 +90,12 @@ def balanced_wrench_energy(points: torch.Tensor, normals: torch.Tensor, iteratio
     with torch.no_grad():
         gram = wrenches @ wrenches.transpose(1, 2)  # (B, K, K)
         step = 1.0 / gram.diagonal(dim1=1, dim2=2).sum(-1).clamp(min=1e-9)
-        share = torch.full(points.shape[:2], 1.0 / points.shape[1], dtype=points.dtype, device=points.device)
+        share = torch.full(
+            points.shape[:2], 1.0 / points.shape[1], dtype=points.dtype, device=points.device
+        )
         for _ in range(iterations):
-            share = _project_to_simplex(share - step[:, None] * (gram @ share[..., None]).squeeze(-1))
+            share = _project_to_simplex(
+                share - step[:, None] * (gram @ share[..., None]).squeeze(-1)
+            )
     net = (share[..., None] * wrenches).sum(1)
     return (net * net).sum(-1)

@@ -1,8 +1,8 @@
 """Robot hands: hand.yaml + URDF (config), and the batched torch runtime (model).
 
-    >>> from sdx.hands import load_hand
-    >>> hand = load_hand("xhand")                      # an installed plugin
-    >>> hand = load_hand("./my_hand/hand.yaml")        # or a local file, no install needed
+>>> from sdx.hands import load_hand
+>>> hand = load_hand("xhand")                      # an installed plugin
+>>> hand = load_hand("./my_hand/hand.yaml")        # or a local file, no install needed
 """
 
 from __future__ import annotations
@@ -12,21 +12,37 @@ from pathlib import Path
 from sdx.hands.config import KEYPOINT_NAMES, HandConfig, load_hand_config
 from sdx.hands.model import Hand, HandState
 
-__all__ = ["KEYPOINT_NAMES", "Hand", "HandConfig", "HandState", "load_hand", "load_hand_config",
-           "resolve_hand", "is_hand_path"]
+__all__ = [
+    "KEYPOINT_NAMES",
+    "Hand",
+    "HandConfig",
+    "HandState",
+    "load_hand",
+    "load_hand_config",
+    "resolve_hand",
+    "is_hand_path",
+]
 
 
 def is_hand_path(name_or_path: str) -> bool:
     """Whether `--hand` names a file rather than an installed plugin."""
-    return name_or_path.endswith((".yaml", ".yml")) or "/" in name_or_path or Path(name_or_path).is_file()
+    return (
+        name_or_path.endswith((".yaml", ".yml"))
+        or "/" in name_or_path
+        or Path(name_or_path).is_file()
+    )
 
 
 def resolve_hand(name_or_path: str) -> tuple[HandConfig, dict[str, str]]:
     """The HandConfig for a plugin name or a hand.yaml path, and its provenance record."""
     if is_hand_path(name_or_path):
         config = load_hand_config(name_or_path)
-        return config, {"plugin": config.name, "group": "sdx.hands", "distribution": f"path:{config.path}",
-                        "version": "local"}
+        return config, {
+            "plugin": config.name,
+            "group": "sdx.hands",
+            "distribution": f"path:{config.path}",
+            "version": "local",
+        }
     from sdx.registry import find_record, load_record
 
     record = find_record("sdx.hands", name_or_path)
@@ -35,7 +51,9 @@ def resolve_hand(name_or_path: str) -> tuple[HandConfig, dict[str, str]]:
     if config.name != spec.name:
         from sdx.errors import ConfigError
 
-        raise ConfigError(f"{config.path}: `name` is {config.name!r} but the plugin registers it as {spec.name!r}; make them equal.")
+        raise ConfigError(
+            f"{config.path}: `name` is {config.name!r} but the plugin registers it as {spec.name!r}; make them equal."
+        )
     return config, record.provenance
 
 

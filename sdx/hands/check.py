@@ -1,8 +1,8 @@
 """Conformance check for a hand plugin: what `sdx hands check` runs and third parties can run in CI.
 
-    >>> from sdx.hands.check import check_hand
-    >>> report = check_hand("./my_hand/hand.yaml")
-    >>> report.passed, [c.name for c in report.failures]
+>>> from sdx.hands.check import check_hand
+>>> report = check_hand("./my_hand/hand.yaml")
+>>> report.passed, [c.name for c in report.failures]
 """
 
 from __future__ import annotations
@@ -62,8 +62,12 @@ def check_hand(name_or_path: str, seed: int = 0) -> HandReport:
         return report
     report.hand = hand.name
     report.source = hand.provenance["distribution"]
-    report.add("loads", True, f"{hand.config.path.name} and {hand.config.urdf_path.name} parsed; "
-                              f"{hand.dof} joints, {hand.actuated_dof} actuated")
+    report.add(
+        "loads",
+        True,
+        f"{hand.config.path.name} and {hand.config.urdf_path.name} parsed; "
+        f"{hand.dof} joints, {hand.actuated_dof} actuated",
+    )
     _check_limits(hand, report)
     _check_axes(hand, report)
     _check_coupling_range(hand, report, seed)
@@ -74,30 +78,45 @@ def check_hand(name_or_path: str, seed: int = 0) -> HandReport:
 
 
 def _check_limits(hand, report: HandReport) -> None:
-    bad = [f"{name} [{lo:.3f}, {hi:.3f}]" for name, lo, hi in
-           zip(hand.joint_names, hand.lower.tolist(), hand.upper.tolist())
-           if not (hi - lo > 1e-6 and hi - lo <= 2 * math.pi + 1e-6)]
-    report.add("joint limits", not bad,
-               "all movable joints have 0 < range ≤ 2π" if not bad else "empty or > 2π range: " + ", ".join(bad))
+    bad = [
+        f"{name} [{lo:.3f}, {hi:.3f}]"
+        for name, lo, hi in zip(hand.joint_names, hand.lower.tolist(), hand.upper.tolist())
+        if not (hi - lo > 1e-6 and hi - lo <= 2 * math.pi + 1e-6)
+    ]
+    report.add(
+        "joint limits",
+        not bad,
+        "all movable joints have 0 < range ≤ 2π"
+        if not bad
+        else "empty or > 2π range: " + ", ".join(bad),
+    )
 
 
 def _check_axes(hand, report: HandReport) -> None:
     cos = float(abs(hand.config.approach @ hand.config.fingers_axis))
-    report.add("approach ⟂ fingers_axis", cos < 0.5,
-               f"|cos| between approach and fingers_axis = {cos:.2f} (must be < 0.5)")
+    report.add(
+        "approach ⟂ fingers_axis",
+        cos < 0.5,
+        f"|cos| between approach and fingers_axis = {cos:.2f} (must be < 0.5)",
+    )
 
 
 def _check_coupling_range(hand, report: HandReport, seed: int) -> None:
     g = torch.Generator().manual_seed(seed)
-    z = hand.actuated_lower + torch.rand(RANDOM_CONFIGURATIONS, hand.actuated_dof, generator=g,
-                                         dtype=torch.float64) * (hand.actuated_upper - hand.actuated_lower)
+    z = hand.actuated_lower + torch.rand(
+        RANDOM_CONFIGURATIONS, hand.actuated_dof, generator=g, dtype=torch.float64
+    ) * (hand.actuated_upper - hand.actuated_lower)
     corners = torch.stack([hand.actuated_lower, hand.actuated_upper])
     q = hand.joints_from_actuated(torch.cat([z, corners]))
     out = ((q < hand.lower - 1e-6) | (q > hand.upper + 1e-6)).any(dim=0)
     names = [n for n, o in zip(hand.joint_names, out.tolist()) if o]
-    report.add("coupling within limits", not names,
-               "q = A z + b stays within the URDF limits over the actuated range" if not names
-               else "coupled joints leave their limits: " + ", ".join(names))
+    report.add(
+        "coupling within limits",
+        not names,
+        "q = A z + b stays within the URDF limits over the actuated range"
+        if not names
+        else "coupled joints leave their limits: " + ", ".join(names),
+    )
 
 
 def _check_contacts(hand, report: HandReport) -> None:
@@ -114,35 +133,63 @@ def _check_contacts(hand, report: HandReport) -> None:
     (grad,) = torch.autograd.grad(dist.sum(), p)
     off = dist.abs().detach()
     outward = (grad[0] * normals[0]).sum(-1)
-    bad_off = [f"{hand.contact_links[i]}#{i} ({1000 * float(off[i]):.1f} mm)"
-               for i in range(len(off)) if off[i] > CONTACT_SURFACE_TOLERANCE]
+    bad_off = [
+        f"{hand.contact_links[i]}#{i} ({1000 * float(off[i]):.1f} mm)"
+        for i in range(len(off))
+        if off[i] > CONTACT_SURFACE_TOLERANCE
+    ]
     bad_dir = [f"{hand.contact_links[i]}#{i}" for i in range(len(off)) if outward[i] < 0.5]
-    report.add("contacts on the surface", not bad_off,
-               f"{len(off)} candidates within {1000 * CONTACT_SURFACE_TOLERANCE:.0f} mm of their link's primitives"
-               if not bad_off else "off the surface: " + ", ".join(bad_off[:6]))
-    report.add("contact normals outward", not bad_dir,
-               "every normal points out of its link's geometry" if not bad_dir
-               else "normals pointing inward or sideways: " + ", ".join(bad_dir[:6]))
+    report.add(
+        "contacts on the surface",
+        not bad_off,
+        f"{len(off)} candidates within {1000 * CONTACT_SURFACE_TOLERANCE:.0f} mm of their link's primitives"
+        if not bad_off
+        else "off the surface: " + ", ".join(bad_off[:6]),
+    )
+    report.add(
+        "contact normals outward",
+        not bad_dir,
+        "every normal points out of its link's geometry"
+        if not bad_dir
+        else "normals pointing inward or sideways: " + ", ".join(bad_dir[:6]),
+    )
     tips = int(hand.fingertip_mask.sum())
     report.add("fingertip contacts", tips > 0, f"{tips} candidates on fingertip links")
 
 
 def _check_fk_finite(hand, report: HandReport, seed: int) -> None:
     g = torch.Generator().manual_seed(seed + 1)
-    z = hand.actuated_lower + torch.rand(RANDOM_CONFIGURATIONS, hand.actuated_dof, generator=g,
-                                         dtype=torch.float64) * (hand.actuated_upper - hand.actuated_lower)
+    z = hand.actuated_lower + torch.rand(
+        RANDOM_CONFIGURATIONS, hand.actuated_dof, generator=g, dtype=torch.float64
+    ) * (hand.actuated_upper - hand.actuated_lower)
     state = hand.forward_kinematics(hand.joints_from_actuated(z))
-    parts = {"link poses": state.link_matrices, "contacts": state.contact_points, "keypoints": state.keypoints}
+    parts = {
+        "link poses": state.link_matrices,
+        "contacts": state.contact_points,
+        "keypoints": state.keypoints,
+    }
     bad = [name for name, t in parts.items() if not torch.isfinite(t).all()]
-    report.add("FK finite", not bad, f"finite at {RANDOM_CONFIGURATIONS} random configurations" if not bad
-               else "non-finite " + ", ".join(bad))
-    report.add("keypoints", True, f"{len(hand.keypoint_names)} of 21 mapped"
-               + ("" if hand.keypoint_names else " (none: human-prior methods will refuse this hand)"))
+    report.add(
+        "FK finite",
+        not bad,
+        f"finite at {RANDOM_CONFIGURATIONS} random configurations"
+        if not bad
+        else "non-finite " + ", ".join(bad),
+    )
+    report.add(
+        "keypoints",
+        True,
+        f"{len(hand.keypoint_names)} of 21 mapped"
+        + ("" if hand.keypoint_names else " (none: human-prior methods will refuse this hand)"),
+    )
 
 
 def _check_self_collision(hand, report: HandReport) -> None:
     q = hand.joints_from_actuated(hand.preset("open")[None])
     depth = float(hand.self_penetration(hand.forward_kinematics(q))[0])
-    report.add("no self-collision at open", depth <= SELF_COLLISION_TOLERANCE,
-               f"deepest self-penetration at the open preset {1000 * depth:.2f} mm "
-               f"(limit {1000 * SELF_COLLISION_TOLERANCE:.1f} mm)")
+    report.add(
+        "no self-collision at open",
+        depth <= SELF_COLLISION_TOLERANCE,
+        f"deepest self-penetration at the open preset {1000 * depth:.2f} mm "
+        f"(limit {1000 * SELF_COLLISION_TOLERANCE:.1f} mm)",
+    )

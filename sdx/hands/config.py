@@ -23,21 +23,61 @@ FORMAT_VERSION = 1
 HUMAN_FINGERS = ("thumb", "index", "middle", "ring", "little")
 KEYPOINT_NAMES = (
     "wrist",
-    "thumb_cmc", "thumb_mcp", "thumb_ip", "thumb_tip",
-    "index_mcp", "index_pip", "index_dip", "index_tip",
-    "middle_mcp", "middle_pip", "middle_dip", "middle_tip",
-    "ring_mcp", "ring_pip", "ring_dip", "ring_tip",
-    "little_mcp", "little_pip", "little_dip", "little_tip",
+    "thumb_cmc",
+    "thumb_mcp",
+    "thumb_ip",
+    "thumb_tip",
+    "index_mcp",
+    "index_pip",
+    "index_dip",
+    "index_tip",
+    "middle_mcp",
+    "middle_pip",
+    "middle_dip",
+    "middle_tip",
+    "ring_mcp",
+    "ring_pip",
+    "ring_dip",
+    "ring_tip",
+    "little_mcp",
+    "little_pip",
+    "little_dip",
+    "little_tip",
 )
 """The 21 human-hand keypoints in MANO / OpenPose order."""
 
 TOP_KEYS = {
-    "format_version", "name", "side", "urdf", "palm_link", "approach", "fingers_axis",
-    "description", "coupling", "presets", "fingers", "fingertips", "contacts", "keypoints",
-    "friction", "mass", "mount", "templates",
+    "format_version",
+    "name",
+    "side",
+    "urdf",
+    "palm_link",
+    "approach",
+    "fingers_axis",
+    "description",
+    "coupling",
+    "presets",
+    "fingers",
+    "fingertips",
+    "contacts",
+    "keypoints",
+    "friction",
+    "mass",
+    "mount",
+    "templates",
 }
-REQUIRED_KEYS = ("format_version", "name", "urdf", "palm_link", "approach", "fingers_axis",
-                 "presets", "fingers", "fingertips", "contacts")
+REQUIRED_KEYS = (
+    "format_version",
+    "name",
+    "urdf",
+    "palm_link",
+    "approach",
+    "fingers_axis",
+    "presets",
+    "fingers",
+    "fingertips",
+    "contacts",
+)
 
 
 @dataclass(frozen=True)
@@ -127,11 +167,18 @@ class _Reader:
         if allowed is not None:
             unknown = sorted(set(value) - allowed)
             if unknown:
-                raise self.fail(key, f"has unknown key {unknown[0]!r}; allowed keys: {', '.join(sorted(allowed))}.")
+                raise self.fail(
+                    key,
+                    f"has unknown key {unknown[0]!r}; allowed keys: {', '.join(sorted(allowed))}.",
+                )
         return value
 
     def number(self, value: Any, key: str) -> float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float))
+            or not math.isfinite(value)
+        ):
             raise self.fail(key, f"must be a finite number, got {value!r}.")
         return float(value)
 
@@ -140,7 +187,9 @@ class _Reader:
             raise self.fail(key, f"must be a list of 3 numbers, got {value!r}.")
         vec = np.array([self.number(v, key) for v in value])
         if unit and abs(np.linalg.norm(vec) - 1.0) > 1e-3:
-            raise self.fail(key, f"must be a unit vector; {list(value)} has length {np.linalg.norm(vec):.4f}.")
+            raise self.fail(
+                key, f"must be a unit vector; {list(value)} has length {np.linalg.norm(vec):.4f}."
+            )
         return vec
 
     def link(self, value: Any, key: str, urdf: UrdfModel) -> str:
@@ -150,8 +199,11 @@ class _Reader:
 
     def joint(self, value: Any, key: str, names: tuple[str, ...]) -> str:
         if value not in names:
-            raise self.fail(key, f"names joint {value!r}, which is not a movable joint of the URDF "
-                                 f"({', '.join(names)}).")
+            raise self.fail(
+                key,
+                f"names joint {value!r}, which is not a movable joint of the URDF "
+                f"({', '.join(names)}).",
+            )
         return value
 
 
@@ -177,14 +229,19 @@ def load_hand_config(path: str | Path) -> HandConfig:
         mark = getattr(error, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
         problem = getattr(error, "problem", None) or "syntax error"
-        raise ConfigError(f"{path} is not valid YAML ({problem}{where}); fix the syntax.") from error
+        raise ConfigError(
+            f"{path} is not valid YAML ({problem}{where}); fix the syntax."
+        ) from error
     r = _Reader(path)
     raw = r.mapping(raw, "(top level)", TOP_KEYS)
     for key in REQUIRED_KEYS:
         if key not in raw:
             raise r.fail(key, "is required; see docs/hand-yaml.md.")
     if raw["format_version"] != FORMAT_VERSION:
-        raise r.fail("format_version", f"is {raw['format_version']!r}; this sdx reads version {FORMAT_VERSION}.")
+        raise r.fail(
+            "format_version",
+            f"is {raw['format_version']!r}; this sdx reads version {FORMAT_VERSION}.",
+        )
     name = raw["name"]
     if not isinstance(name, str) or not re.fullmatch(r"[a-z0-9_]+", name):
         raise r.fail("name", f"must be lowercase letters, digits and underscores, got {name!r}.")
@@ -215,8 +272,10 @@ def load_hand_config(path: str | Path) -> HandConfig:
     for joint, rule in coupling.items():
         for source in rule.ratio:
             if source in coupling:
-                raise r.fail(f"coupling.{joint}.ratio", f"names {source!r}, which is itself coupled; "
-                                                        "couple to actuated joints only.")
+                raise r.fail(
+                    f"coupling.{joint}.ratio",
+                    f"names {source!r}, which is itself coupled; couple to actuated joints only.",
+                )
     actuated = [j for j in joints if j not in coupling]
 
     presets: dict[str, dict[str, float]] = {}
@@ -226,7 +285,9 @@ def load_hand_config(path: str | Path) -> HandConfig:
         for joint, value in values.items():
             key = f"presets.{preset}.{joint}"
             if joint in coupling:
-                raise r.fail(key, f"sets coupled joint {joint!r}; presets list actuated joints only.")
+                raise r.fail(
+                    key, f"sets coupled joint {joint!r}; presets list actuated joints only."
+                )
             r.joint(joint, key, joints)
             value = r.number(value, key)
             j = urdf.joint(joint)
@@ -241,7 +302,9 @@ def load_hand_config(path: str | Path) -> HandConfig:
     fingers = {}
     for finger, links in r.mapping(raw["fingers"], "fingers", set(HUMAN_FINGERS)).items():
         if not isinstance(links, list) or not links:
-            raise r.fail(f"fingers.{finger}", "must be a non-empty list of links, proximal to distal.")
+            raise r.fail(
+                f"fingers.{finger}", "must be a non-empty list of links, proximal to distal."
+            )
         fingers[finger] = tuple(r.link(link, f"fingers.{finger}", urdf) for link in links)
     if not fingers:
         raise r.fail("fingers", "must map at least one human finger to this hand's links.")
@@ -258,9 +321,13 @@ def load_hand_config(path: str | Path) -> HandConfig:
         for field in ("link", "xyz", "normal"):
             if field not in item:
                 raise r.fail(key, f"needs `{field}`.")
-        points.append(ContactPoint(r.link(item["link"], f"{key}.link", urdf),
-                                   tuple(r.vector(item["xyz"], f"{key}.xyz")),
-                                   tuple(r.vector(item["normal"], f"{key}.normal", unit=True))))
+        points.append(
+            ContactPoint(
+                r.link(item["link"], f"{key}.link", urdf),
+                tuple(r.vector(item["xyz"], f"{key}.xyz")),
+                tuple(r.vector(item["normal"], f"{key}.normal", unit=True)),
+            )
+        )
     auto = None
     if contacts.get("auto") is not None:
         a = r.mapping(contacts["auto"], "contacts.auto", {"per_link", "links", "palmar"})
@@ -273,9 +340,16 @@ def load_hand_config(path: str | Path) -> HandConfig:
         links = tuple(r.link(link, "contacts.auto.links", urdf) for link in links)
         for link in links:
             if not any(p.link == link for p in urdf.primitives):
-                raise r.fail("contacts.auto.links", f"names {link!r}, which has no collision primitives to put contacts on.")
-        palmar = {r.link(link, "contacts.auto.palmar", urdf): tuple(r.vector(v, f"contacts.auto.palmar.{link}", unit=True))
-                  for link, v in r.mapping(a.get("palmar"), "contacts.auto.palmar").items()}
+                raise r.fail(
+                    "contacts.auto.links",
+                    f"names {link!r}, which has no collision primitives to put contacts on.",
+                )
+        palmar = {
+            r.link(link, "contacts.auto.palmar", urdf): tuple(
+                r.vector(v, f"contacts.auto.palmar.{link}", unit=True)
+            )
+            for link, v in r.mapping(a.get("palmar"), "contacts.auto.palmar").items()
+        }
         auto = AutoContacts(per_link, links, palmar)
     if not points and auto is None:
         raise r.fail("contacts", "must give `auto` or `points` (a hand needs candidate contacts).")
@@ -285,8 +359,10 @@ def load_hand_config(path: str | Path) -> HandConfig:
         spec = r.mapping(spec, f"keypoints.{kp}", {"link", "xyz"})
         if "link" not in spec:
             raise r.fail(f"keypoints.{kp}", "needs `link`.")
-        keypoints[kp] = (r.link(spec["link"], f"keypoints.{kp}.link", urdf),
-                         tuple(r.vector(spec.get("xyz", [0, 0, 0]), f"keypoints.{kp}.xyz")))
+        keypoints[kp] = (
+            r.link(spec["link"], f"keypoints.{kp}.link", urdf),
+            tuple(r.vector(spec.get("xyz", [0, 0, 0]), f"keypoints.{kp}.xyz")),
+        )
     keypoints = {kp: keypoints[kp] for kp in KEYPOINT_NAMES if kp in keypoints}
 
     friction = r.number(raw.get("friction", 0.8), "friction")
@@ -296,16 +372,32 @@ def load_hand_config(path: str | Path) -> HandConfig:
     mount = None
     if raw.get("mount") is not None:
         m = r.mapping(raw["mount"], "mount", {"xyz", "rpy"})
-        mount = _rpy_matrix(r.vector(m.get("xyz", [0, 0, 0]), "mount.xyz"),
-                            r.vector(m.get("rpy", [0, 0, 0]), "mount.rpy"))
+        mount = _rpy_matrix(
+            r.vector(m.get("xyz", [0, 0, 0]), "mount.xyz"),
+            r.vector(m.get("rpy", [0, 0, 0]), "mount.rpy"),
+        )
     description = raw.get("description", "")
     if not isinstance(description, str):
         raise r.fail("description", "must be a string.")
 
     return HandConfig(
-        path=path, name=name, side=side, urdf=urdf, palm_link=palm_link, approach=approach,
-        fingers_axis=fingers_axis, description=description, coupling=coupling, presets=presets,
-        fingers=fingers, fingertips=fingertips, contact_points=tuple(points), auto_contacts=auto,
-        keypoints=keypoints, friction=friction, mass=mass, mount=mount,
+        path=path,
+        name=name,
+        side=side,
+        urdf=urdf,
+        palm_link=palm_link,
+        approach=approach,
+        fingers_axis=fingers_axis,
+        description=description,
+        coupling=coupling,
+        presets=presets,
+        fingers=fingers,
+        fingertips=fingertips,
+        contact_points=tuple(points),
+        auto_contacts=auto,
+        keypoints=keypoints,
+        friction=friction,
+        mass=mass,
+        mount=mount,
         templates=r.mapping(raw.get("templates"), "templates"),
     )

@@ -21,7 +21,13 @@ import torch
 
 from sdx.errors import ConfigError
 from sdx.hands.config import KEYPOINT_NAMES, HandConfig
-from sdx.hands.primitives import box_sdf, cylinder_sdf, primitive_sdf_numpy, sample_surface, sphere_sdf
+from sdx.hands.primitives import (
+    box_sdf,
+    cylinder_sdf,
+    primitive_sdf_numpy,
+    sample_surface,
+    sphere_sdf,
+)
 
 CONTACT_SAMPLE_SPACING = 0.002
 """Spacing (m) of the dense samples that auto contacts are chosen from."""
@@ -136,8 +142,13 @@ class HandState:
 class Hand:
     """A robot hand built from a validated `HandConfig`: kinematics, contacts, keypoints, geometry."""
 
-    def __init__(self, config: HandConfig, dtype: torch.dtype | None = None,
-                 device: str | torch.device = "cpu", surface_spacing: float = 0.005):
+    def __init__(
+        self,
+        config: HandConfig,
+        dtype: torch.dtype | None = None,
+        device: str | torch.device = "cpu",
+        surface_spacing: float = 0.005,
+    ):
         """`surface_spacing` (m) sets the density of `HandState.surface_points`."""
         self.config = config
         self.name = config.name
@@ -145,14 +156,20 @@ class Hand:
         self.dtype = dtype or torch.float32
         self.device = torch.device(device)
         try:
-            self.chain = pk.build_chain_from_urdf(config.urdf.text).to(dtype=self.dtype, device=self.device)
+            self.chain = pk.build_chain_from_urdf(config.urdf.text).to(
+                dtype=self.dtype, device=self.device
+            )
         except Exception as error:
-            raise ConfigError(f"URDF {config.urdf_path} could not be turned into a kinematic chain "
-                              f"({type(error).__name__}: {error}).") from error
+            raise ConfigError(
+                f"URDF {config.urdf_path} could not be turned into a kinematic chain "
+                f"({type(error).__name__}: {error})."
+            ) from error
         self.joint_names: list[str] = list(self.chain.get_joint_parameter_names())
         if set(self.joint_names) != set(config.movable_joints):
-            raise ConfigError(f"URDF {config.urdf_path}: the kinematic chain has joints {self.joint_names}, "
-                              f"but the URDF declares {list(config.movable_joints)}; check for disconnected links.")
+            raise ConfigError(
+                f"URDF {config.urdf_path}: the kinematic chain has joints {self.joint_names}, "
+                f"but the URDF declares {list(config.movable_joints)}; check for disconnected links."
+            )
         self.actuated_names = [j for j in self.joint_names if j not in config.coupling]
         self.dof, self.actuated_dof = len(self.joint_names), len(self.actuated_names)
         tensor = functools.partial(torch.tensor, dtype=self.dtype, device=self.device)
@@ -196,9 +213,13 @@ class Hand:
     def preset(self, name: str) -> torch.Tensor:
         """(A,) actuated values of a hand.yaml preset; joints it leaves out take 0 clamped to limits."""
         if name not in self.config.presets:
-            raise ConfigError(f"hand {self.name!r} has no preset {name!r}; it has {', '.join(self.config.presets)}.")
+            raise ConfigError(
+                f"hand {self.name!r} has no preset {name!r}; it has {', '.join(self.config.presets)}."
+            )
         values = self.config.presets[name]
-        z = torch.tensor([values.get(j, 0.0) for j in self.actuated_names], dtype=self.dtype, device=self.device)
+        z = torch.tensor(
+            [values.get(j, 0.0) for j in self.actuated_names], dtype=self.dtype, device=self.device
+        )
         return torch.clamp(z, self.actuated_lower, self.actuated_upper)
 
     def clamp_actuated(self, actuated: torch.Tensor) -> torch.Tensor:
@@ -206,13 +227,19 @@ class Hand:
 
     # ---------------------------------------------------------------- kinematics
 
-    def forward_kinematics(self, joints: torch.Tensor, wrist: torch.Tensor | None = None) -> HandState:
+    def forward_kinematics(
+        self, joints: torch.Tensor, wrist: torch.Tensor | None = None
+    ) -> HandState:
         """Link poses for joints (B, dof) and palm poses wrist (B, 4, 4) (identity when None)."""
         if joints.ndim != 2 or joints.shape[1] != self.dof:
-            raise ValueError(f"joints must be (B, {self.dof}) for hand {self.name}, got {tuple(joints.shape)}")
+            raise ValueError(
+                f"joints must be (B, {self.dof}) for hand {self.name}, got {tuple(joints.shape)}"
+            )
         batch = joints.shape[0]
         frames = self.chain.forward_kinematics(joints)
-        mats = torch.stack([frames[name].get_matrix().expand(batch, 4, 4) for name in self.links], dim=1)
+        mats = torch.stack(
+            [frames[name].get_matrix().expand(batch, 4, 4) for name in self.links], dim=1
+        )
         palm = mats[:, self._palm_index]
         base = torch.linalg.inv(palm)
         if wrist is not None:
@@ -249,8 +276,13 @@ class Hand:
     def _build_geometry(self, tensor) -> None:
         cfg = self.config
         prims = cfg.urdf.primitives
-        used = {cfg.palm_link, *(p.link for p in prims), *(c.link for c in cfg.contact_points),
-                *(link for link, _ in cfg.keypoints.values()), *cfg.fingertips}
+        used = {
+            cfg.palm_link,
+            *(p.link for p in prims),
+            *(c.link for c in cfg.contact_points),
+            *(link for link, _ in cfg.keypoints.values()),
+            *cfg.fingertips,
+        }
         if cfg.auto_contacts:
             used.update(cfg.auto_contacts.links)
         self.links: list[str] = [link for link in cfg.urdf.links if link in used]
@@ -264,9 +296,14 @@ class Hand:
             if not group:
                 continue
             ordered.extend(group)
-            self.primitive_groups.append(_PrimitiveGroup(
-                kind, torch.tensor([link_index[p.link] for p in group], device=self.device),
-                tensor(np.stack([p.origin for p in group])), tensor([list(p.size) for p in group])))
+            self.primitive_groups.append(
+                _PrimitiveGroup(
+                    kind,
+                    torch.tensor([link_index[p.link] for p in group], device=self.device),
+                    tensor(np.stack([p.origin for p in group])),
+                    tensor([list(p.size) for p in group]),
+                )
+            )
         self.primitive_links = [p.link for p in ordered]
         """Link of each primitive, in `_primitive_distances` column order."""
 
@@ -281,9 +318,14 @@ class Hand:
                 local_p, local_n = sample_surface(p.kind, p.size, spacing)
                 world_p = local_p @ p.origin[:3, :3].T + p.origin[:3, 3]
                 keep = np.ones(len(world_p), dtype=bool)
-                for other in mine[:i] + mine[i + 1:]:
+                for other in mine[:i] + mine[i + 1 :]:
                     inv = np.linalg.inv(other.origin)
-                    keep &= primitive_sdf_numpy(other.kind, other.size, world_p @ inv[:3, :3].T + inv[:3, 3]) > 1e-4
+                    keep &= (
+                        primitive_sdf_numpy(
+                            other.kind, other.size, world_p @ inv[:3, :3].T + inv[:3, 3]
+                        )
+                        > 1e-4
+                    )
                 pts.append(world_p[keep])
                 nrm.append((local_n @ p.origin[:3, :3].T)[keep])
             if not pts:
@@ -291,8 +333,11 @@ class Hand:
             return np.concatenate(pts), np.concatenate(nrm)
 
         surface = [(link, *link_samples(link, self.surface_spacing)) for link in self.links]
-        self._surface_link = torch.tensor([link_index[l] for l, p, _ in surface for _ in range(len(p))],
-                                          dtype=torch.long, device=self.device)
+        self._surface_link = torch.tensor(
+            [link_index[l] for l, p, _ in surface for _ in range(len(p))],
+            dtype=torch.long,
+            device=self.device,
+        )
         self._surface_xyz = tensor(np.concatenate([p for _, p, _ in surface]))
         self._surface_normal = tensor(np.concatenate([n for _, _, n in surface]))
         self._self_collision_mask = self._build_self_collision_mask(surface, ordered)
@@ -303,23 +348,34 @@ class Hand:
         if cfg.auto_contacts:
             contacts += self._auto_contacts(link_samples)
         if not contacts:
-            raise ConfigError(f"{cfg.path}: no contact candidates could be generated; list `contacts.points`.")
+            raise ConfigError(
+                f"{cfg.path}: no contact candidates could be generated; list `contacts.points`."
+            )
         self.contact_links: list[str] = [c.link for c in contacts]
         """(C,) link of each contact candidate."""
-        self._contact_link = torch.tensor([link_index[c.link] for c in contacts], device=self.device)
+        self._contact_link = torch.tensor(
+            [link_index[c.link] for c in contacts], device=self.device
+        )
         self._contact_xyz = tensor([list(c.xyz) for c in contacts])
         self._contact_normal = tensor([list(c.normal) for c in contacts])
-        self.fingertip_mask = torch.tensor([c.link in cfg.fingertips for c in contacts], device=self.device)
+        self.fingertip_mask = torch.tensor(
+            [c.link in cfg.fingertips for c in contacts], device=self.device
+        )
         """(C,) bool: the contact candidate is on a fingertip link."""
         finger_of_link = {link: f for f, links in cfg.fingers.items() for link in links}
         self.contact_fingers: list[str] = [finger_of_link.get(c.link, "palm") for c in contacts]
         """(C,) human finger name of each candidate's link, or "palm"."""
 
         self.keypoint_names: list[str] = list(cfg.keypoints)
-        self.keypoint_indices = torch.tensor([KEYPOINT_NAMES.index(k) for k in self.keypoint_names], dtype=torch.long)
+        self.keypoint_indices = torch.tensor(
+            [KEYPOINT_NAMES.index(k) for k in self.keypoint_names], dtype=torch.long
+        )
         """(K,) index of each keypoint in the 21-point MANO order."""
-        self._keypoint_link = torch.tensor([link_index[link] for link, _ in cfg.keypoints.values()],
-                                           dtype=torch.long, device=self.device)
+        self._keypoint_link = torch.tensor(
+            [link_index[link] for link, _ in cfg.keypoints.values()],
+            dtype=torch.long,
+            device=self.device,
+        )
         self._keypoint_xyz = tensor([list(xyz) for _, xyz in cfg.keypoints.values()]).reshape(-1, 3)
 
     def _build_spheres(self, primitives, link_index, tensor) -> None:
@@ -337,7 +393,9 @@ class Hand:
             elif p.kind == "cylinder":
                 radius, half = p.size
                 count = int(np.ceil(2 * half / radius)) + 1
-                local = np.stack([np.zeros(count), np.zeros(count), np.linspace(-half, half, count)], axis=1)
+                local = np.stack(
+                    [np.zeros(count), np.zeros(count), np.linspace(-half, half, count)], axis=1
+                )
             else:
                 half = np.asarray(p.size)
                 thin = int(np.argmin(half))
@@ -360,8 +418,13 @@ class Hand:
         self.sphere_radii = tensor(radii)
         """(K,) radii (m) of the collision spheres."""
         allowed = self._allowed_link_pairs()
-        mask = np.array([[i < j and (bodies[i], bodies[j]) in allowed for j in range(len(bodies))]
-                         for i in range(len(bodies))], dtype=bool).reshape(len(bodies), len(bodies))
+        mask = np.array(
+            [
+                [i < j and (bodies[i], bodies[j]) in allowed for j in range(len(bodies))]
+                for i in range(len(bodies))
+            ],
+            dtype=bool,
+        ).reshape(len(bodies), len(bodies))
         self.sphere_pair_mask = torch.tensor(mask, device=self.device)
         """(K, K) True for sphere pairs i < j on links that may collide (not adjacent)."""
 
@@ -370,7 +433,9 @@ class Hand:
         chain = pk.build_chain_from_urdf(self.config.urdf.text).to(dtype=torch.float64)
         frames = chain.forward_kinematics(torch.zeros(1, self.dof, dtype=torch.float64))
         palm_inv = np.linalg.inv(frames[self.config.palm_link].get_matrix()[0].numpy())
-        return {name: palm_inv @ frames[name].get_matrix()[0].numpy() for name in self.config.urdf.links}
+        return {
+            name: palm_inv @ frames[name].get_matrix()[0].numpy() for name in self.config.urdf.links
+        }
 
     def _auto_contacts(self, link_samples) -> list:
         from sdx.hands.config import ContactPoint
@@ -387,11 +452,15 @@ class Hand:
             facing = nrm @ palmar
             keep = facing >= PALMAR_CONE_COS
             if not keep.any():
-                raise ConfigError(f"{self.config.path}: `contacts.auto` found no palmar surface on link {link!r}; "
-                                  f"set `contacts.auto.palmar.{link}` to its palmar direction.")
+                raise ConfigError(
+                    f"{self.config.path}: `contacts.auto` found no palmar surface on link {link!r}; "
+                    f"set `contacts.auto.palmar.{link}` to its palmar direction."
+                )
             pts, nrm, facing = pts[keep], nrm[keep], facing[keep]
             for i in _farthest_point_indices(pts, auto.per_link, int(np.argmax(facing))):
-                contacts.append(ContactPoint(link, tuple(pts[i]), tuple(nrm[i] / np.linalg.norm(nrm[i]))))
+                contacts.append(
+                    ContactPoint(link, tuple(pts[i]), tuple(nrm[i] / np.linalg.norm(nrm[i])))
+                )
         return contacts
 
     def _allowed_link_pairs(self) -> set[tuple[str, str]]:
@@ -432,13 +501,16 @@ class Hand:
             return seen
 
         geometry_links = sorted({p.link for p in urdf.primitives})
-        self._allowed_pairs = {(a, b) for a in geometry_links for b in geometry_links
-                               if find(b) not in near(find(a))}
+        self._allowed_pairs = {
+            (a, b) for a in geometry_links for b in geometry_links if find(b) not in near(find(a))
+        }
         return self._allowed_pairs
 
     def _build_self_collision_mask(self, surface, ordered) -> torch.Tensor:
         """(S, P) True where surface sample s may collide with primitive p (their links may collide)."""
         allowed = self._allowed_link_pairs()
         sample_links = [link for link, p, _ in surface for _ in range(len(p))]
-        mask = np.array([[(sl, p.link) in allowed for p in ordered] for sl in sample_links], dtype=bool)
+        mask = np.array(
+            [[(sl, p.link) in allowed for p in ordered] for sl in sample_links], dtype=bool
+        )
         return torch.tensor(mask, device=self.device).reshape(len(sample_links), len(ordered))

@@ -41,7 +41,9 @@ def box_sdf(points: torch.Tensor, half: torch.Tensor) -> torch.Tensor:
     return _from_face_distances(points.abs() - half)
 
 
-def cylinder_sdf(points: torch.Tensor, radius: torch.Tensor, half_length: torch.Tensor) -> torch.Tensor:
+def cylinder_sdf(
+    points: torch.Tensor, radius: torch.Tensor, half_length: torch.Tensor
+) -> torch.Tensor:
     """Signed distance to z-axis cylinders centred at the origin. points (..., 3); radius, half_length (...)."""
     d = torch.stack([_norm(points[..., :2]) - radius, points[..., 2].abs() - half_length], dim=-1)
     return _from_face_distances(d)
@@ -55,7 +57,11 @@ def primitive_sdf_numpy(kind: str, size: tuple[float, ...], points: np.ndarray) 
     elif kind == "box":
         d = box_sdf(p, torch.tensor(size, dtype=torch.float64))
     else:
-        d = cylinder_sdf(p, torch.tensor(size[0], dtype=torch.float64), torch.tensor(size[1], dtype=torch.float64))
+        d = cylinder_sdf(
+            p,
+            torch.tensor(size[0], dtype=torch.float64),
+            torch.tensor(size[1], dtype=torch.float64),
+        )
     return d.numpy()
 
 
@@ -76,7 +82,9 @@ def _grid(a: float, b: float, spacing: float) -> tuple[np.ndarray, np.ndarray]:
     return uu.ravel(), vv.ravel()
 
 
-def sample_surface(kind: str, size: tuple[float, ...], spacing: float) -> tuple[np.ndarray, np.ndarray]:
+def sample_surface(
+    kind: str, size: tuple[float, ...], spacing: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Deterministic, roughly even surface samples with outward normals, in the primitive frame.
 
     Returns points (N, 3) and unit normals (N, 3); `spacing` is the target sample distance in m.
@@ -107,7 +115,9 @@ def sample_surface(kind: str, size: tuple[float, ...], spacing: float) -> tuple[
         z = (np.arange(n_along) + 0.5) / n_along * 2 * half - half
         tt, zz = np.meshgrid(theta, z, indexing="ij")
         side_n = np.stack([np.cos(tt.ravel()), np.sin(tt.ravel()), np.zeros(tt.size)], axis=1)
-        side_p = side_n * radius + np.stack([np.zeros(zz.size), np.zeros(zz.size), zz.ravel()], axis=1)
+        side_p = side_n * radius + np.stack(
+            [np.zeros(zz.size), np.zeros(zz.size), zz.ravel()], axis=1
+        )
         u, v = _grid(radius, radius, spacing)
         inside = u**2 + v**2 <= radius**2
         u, v = u[inside], v[inside]

@@ -142,10 +142,14 @@ def draft_hand_yaml(name: str, urdf_file: str, urdf) -> tuple[str, int]:
 
     chains = _fingers_from_tree(urdf)
     if not chains:
-        raise UserError(f"{urdf.path}: no links with collision primitives hang below the root "
-                        f"{urdf.root!r}; add collisions to the finger links.")
+        raise UserError(
+            f"{urdf.path}: no links with collision primitives hang below the root "
+            f"{urdf.root!r}; add collisions to the finger links."
+        )
     if len(chains) > len(HUMAN_FINGERS):
-        raise UserError(f"{urdf.path}: found {len(chains)} fingers; sdx maps at most five onto human fingers.")
+        raise UserError(
+            f"{urdf.path}: found {len(chains)} fingers; sdx maps at most five onto human fingers."
+        )
     chain = pk.build_chain_from_urdf(urdf.text).to(dtype=torch.float64)
     names = chain.get_joint_parameter_names()
     limits = {j.name: (j.lower, j.upper) for j in urdf.joints}
@@ -163,16 +167,22 @@ def draft_hand_yaml(name: str, urdf_file: str, urdf) -> tuple[str, int]:
     open_tips = tip_positions(zero)
     fingers_axis = open_tips.mean(0)
     fingers_axis = fingers_axis / (np.linalg.norm(fingers_axis) or 1.0)
-    moved = (tip_positions(np.clip(zero + 0.3 * np.sign(closing - zero), lo, hi)) - open_tips).mean(0)
+    moved = (tip_positions(np.clip(zero + 0.3 * np.sign(closing - zero), lo, hi)) - open_tips).mean(
+        0
+    )
     approach = moved - (moved @ fingers_axis) * fingers_axis
     if np.linalg.norm(approach) < 1e-6:
-        approach = np.cross(fingers_axis, [1.0, 0, 0] if abs(fingers_axis[0]) < 0.9 else [0, 1.0, 0])
+        approach = np.cross(
+            fingers_axis, [1.0, 0, 0] if abs(fingers_axis[0]) < 0.9 else [0, 1.0, 0]
+        )
     approach = approach / np.linalg.norm(approach)
 
     def vec(v: np.ndarray) -> str:
         return "[" + ", ".join(f"{x:.3f}" if abs(x) > 5e-4 else "0" for x in v) + "]"
 
-    finger_lines = "\n".join(f"  {HUMAN_FINGERS[i]}: [{', '.join(c)}]" for i, c in enumerate(chains))
+    finger_lines = "\n".join(
+        f"  {HUMAN_FINGERS[i]}: [{', '.join(c)}]" for i, c in enumerate(chains)
+    )
     closed = ", ".join(f"{n}: {v:.3f}" for n, v in zip(names, closing))
     geometry_links = [p.link for p in urdf.primitives]
     contact_links = list(dict.fromkeys(geometry_links))
@@ -191,12 +201,12 @@ presets:
 
 fingers:           # check: which human finger each robot finger stands for
 {finger_lines}
-fingertips: [{', '.join(c[-1] for c in chains)}]
+fingertips: [{", ".join(c[-1] for c in chains)}]
 
 contacts:
   auto:
     per_link: 4
-    links: [{', '.join(contact_links)}]
+    links: [{", ".join(contact_links)}]
 
 # keypoints: map the 21 human keypoints you can onto (link, xyz) to use human-prior methods.
 friction: 0.8
@@ -207,8 +217,10 @@ friction: 0.8
 def create_hand_plugin(name: str, out_dir: Path, urdf_path: Path | None = None) -> Path:
     """Write the plugin folder `out_dir/<name>/` and return it. Refuses to overwrite anything."""
     if not re.fullmatch(r"[a-z][a-z0-9_]*", name):
-        raise UserError(f"hand name {name!r} must start with a letter and use lowercase letters, digits "
-                        "and underscores (e.g. 'my_hand').")
+        raise UserError(
+            f"hand name {name!r} must start with a letter and use lowercase letters, digits "
+            "and underscores (e.g. 'my_hand')."
+        )
     root = out_dir / name
     if root.exists():
         raise UserError(f"{root} already exists; choose another name or --out directory.")
@@ -232,16 +244,24 @@ def create_hand_plugin(name: str, out_dir: Path, urdf_path: Path | None = None) 
         if urdf is not None:
             shutil.copyfile(urdf_path, pkg / urdf_file)
         else:
-            fingers = "".join(EXAMPLE_FINGER.format(f=f, x=x) for f, x in (("finger_a", 0.02), ("finger_b", -0.02)))
+            fingers = "".join(
+                EXAMPLE_FINGER.format(f=f, x=x)
+                for f, x in (("finger_a", 0.02), ("finger_b", -0.02))
+            )
             (pkg / urdf_file).write_text(EXAMPLE_URDF.format(name=name, fingers=fingers))
         urdf = read_urdf(pkg / urdf_file)
         hand_yaml, dof = draft_hand_yaml(name, urdf_file, urdf)
         (pkg / "hand.yaml").write_text(hand_yaml)
         (pkg / "__init__.py").write_text(INIT.format(name=name, description=f"{name} hand"))
-        (staging / "pyproject.toml").write_text(PYPROJECT.format(name=name, dash=name.replace("_", "-"),
-                                                                 package=package))
-        (staging / "README.md").write_text(README.format(name=name, package=package, urdf=urdf_file, source=source))
-        (staging / "tests" / f"test_{name}.py").write_text(TEST.format(name=name, package=package, dof=dof))
+        (staging / "pyproject.toml").write_text(
+            PYPROJECT.format(name=name, dash=name.replace("_", "-"), package=package)
+        )
+        (staging / "README.md").write_text(
+            README.format(name=name, package=package, urdf=urdf_file, source=source)
+        )
+        (staging / "tests" / f"test_{name}.py").write_text(
+            TEST.format(name=name, package=package, dof=dof)
+        )
         staging.rename(root)
     finally:
         if staging.exists():

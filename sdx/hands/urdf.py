@@ -72,8 +72,11 @@ def _size(path: Path, link: str, geometry) -> tuple[str, tuple[float, ...]]:
     if geometry.mesh is not None:
         raise ConfigError(
             f"{path}: link {link!r} has a mesh collision ({geometry.mesh.filename}); sdx needs "
-            "primitive collisions (box, sphere, cylinder) — replace it with primitives sized to the link.")
-    raise ConfigError(f"{path}: link {link!r} has a collision with no geometry; give it a box, sphere or cylinder.")
+            "primitive collisions (box, sphere, cylinder) — replace it with primitives sized to the link."
+        )
+    raise ConfigError(
+        f"{path}: link {link!r} has a collision with no geometry; give it a box, sphere or cylinder."
+    )
 
 
 def _check_mesh_files(path: Path, robot) -> None:
@@ -88,7 +91,8 @@ def _check_mesh_files(path: Path, robot) -> None:
             if not (path.parent / name).is_file() and not Path(name).is_file():
                 raise ConfigError(
                     f"{path}: link {link.name!r} refers to mesh {mesh.filename!r}, which does not exist; "
-                    "fix the path (relative to the URDF) or remove the element.")
+                    "fix the path (relative to the URDF) or remove the element."
+                )
 
 
 def read_urdf(path: Path) -> UrdfModel:
@@ -104,11 +108,17 @@ def read_urdf(path: Path) -> UrdfModel:
     except ElementTree.ParseError as error:
         raise ConfigError(f"URDF {path} could not be parsed ({error}); fix the XML.") from error
     try:
-        urdf = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False,
-                                  build_collision_scene_graph=False, load_collision_meshes=False)
+        urdf = yourdfpy.URDF.load(
+            str(path),
+            build_scene_graph=False,
+            load_meshes=False,
+            build_collision_scene_graph=False,
+            load_collision_meshes=False,
+        )
     except Exception as error:
-        raise ConfigError(f"URDF {path} could not be parsed ({type(error).__name__}: {error}); "
-                          "fix the XML.") from error
+        raise ConfigError(
+            f"URDF {path} could not be parsed ({type(error).__name__}: {error}); fix the XML."
+        ) from error
     robot = urdf.robot
     if not robot.links:
         raise ConfigError(f"URDF {path} has no links; a hand needs at least a palm link.")
@@ -125,14 +135,20 @@ def read_urdf(path: Path) -> UrdfModel:
         elif j.type == "fixed":
             lower = upper = 0.0
         else:
-            raise ConfigError(f"{path}: joint {j.name!r} has type {j.type!r}; sdx supports "
-                              "revolute, prismatic, continuous and fixed joints.")
+            raise ConfigError(
+                f"{path}: joint {j.name!r} has type {j.type!r}; sdx supports "
+                "revolute, prismatic, continuous and fixed joints."
+            )
         if not (math.isfinite(lower) and math.isfinite(upper)):
-            raise ConfigError(f"{path}: joint {j.name!r} has a non-finite limit ({lower}, {upper}); "
-                              "give finite numbers.")
+            raise ConfigError(
+                f"{path}: joint {j.name!r} has a non-finite limit ({lower}, {upper}); "
+                "give finite numbers."
+            )
         if lower > upper:
-            raise ConfigError(f"{path}: joint {j.name!r} has lower limit {lower} above upper limit "
-                              f"{upper}; swap them.")
+            raise ConfigError(
+                f"{path}: joint {j.name!r} has lower limit {lower} above upper limit "
+                f"{upper}; swap them."
+            )
         joints.append(UrdfJoint(j.name, j.type, j.parent, j.child, lower, upper))
 
     children = {j.child for j in joints}
@@ -145,11 +161,18 @@ def read_urdf(path: Path) -> UrdfModel:
         for collision in link.collisions:
             kind, size = _size(path, link.name, collision.geometry)
             if not all(math.isfinite(s) and s > 0 for s in size):
-                raise ConfigError(f"{path}: link {link.name!r} has a {kind} collision with size {size}; "
-                                  "sizes must be positive numbers.")
+                raise ConfigError(
+                    f"{path}: link {link.name!r} has a {kind} collision with size {size}; "
+                    "sizes must be positive numbers."
+                )
             origin = np.eye(4) if collision.origin is None else np.asarray(collision.origin, float)
             primitives.append(CollisionPrimitive(link.name, kind, origin, size))
 
-    return UrdfModel(path=path, text=text, root=roots[0],
-                     links=tuple(link.name for link in robot.links),
-                     joints=tuple(joints), primitives=tuple(primitives))
+    return UrdfModel(
+        path=path,
+        text=text,
+        root=roots[0],
+        links=tuple(link.name for link in robot.links),
+        joints=tuple(joints),
+        primitives=tuple(primitives),
+    )

@@ -1,9 +1,9 @@
 """The human side of SynManDex: a human hand model, human pre-grasp data and the diffusion prior.
 
-    >>> from sdx.human import HumanHand, load_default_prior
-    >>> prior = load_default_prior()
-    >>> pregrasp = prior.sample(obj, n=16, seed=0)       # obj from sdx.objects
-    >>> pregrasp.keypoints.shape                          # (16, 21, 3), object frame
+>>> from sdx.human import HumanHand, load_default_prior
+>>> prior = load_default_prior()
+>>> pregrasp = prior.sample(obj, n=16, seed=0)       # obj from sdx.objects
+>>> pregrasp.keypoints.shape                          # (16, 21, 3), object frame
 """
 
 from __future__ import annotations
@@ -21,6 +21,13 @@ from sdx.human.hand import (
 )
 
 __all__ = [
-    "FINGERS", "GRASP_TYPES", "JOINT_LIMITS", "JOINT_NAMES", "KEYPOINT_NAMES", "NUM_JOINTS",
-    "HandPlausibility", "HumanHand", "human_keypoints",
+    "FINGERS",
+    "GRASP_TYPES",
+    "JOINT_LIMITS",
+    "JOINT_NAMES",
+    "KEYPOINT_NAMES",
+    "NUM_JOINTS",
+    "HandPlausibility",
+    "HumanHand",
+    "human_keypoints",
 ]

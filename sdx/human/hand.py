@@ -48,11 +48,26 @@ FINGERTIP_KEYPOINTS = (4, 8, 12, 16, 20)
 """Keypoint indices of the five tips, thumb first."""
 
 JOINT_NAMES = (
-    "thumb_cmc_abduction", "thumb_cmc_flexion", "thumb_mcp_flexion", "thumb_ip_flexion",
-    "index_mcp_abduction", "index_mcp_flexion", "index_pip_flexion", "index_dip_flexion",
-    "middle_mcp_abduction", "middle_mcp_flexion", "middle_pip_flexion", "middle_dip_flexion",
-    "ring_mcp_abduction", "ring_mcp_flexion", "ring_pip_flexion", "ring_dip_flexion",
-    "little_mcp_abduction", "little_mcp_flexion", "little_pip_flexion", "little_dip_flexion",
+    "thumb_cmc_abduction",
+    "thumb_cmc_flexion",
+    "thumb_mcp_flexion",
+    "thumb_ip_flexion",
+    "index_mcp_abduction",
+    "index_mcp_flexion",
+    "index_pip_flexion",
+    "index_dip_flexion",
+    "middle_mcp_abduction",
+    "middle_mcp_flexion",
+    "middle_pip_flexion",
+    "middle_dip_flexion",
+    "ring_mcp_abduction",
+    "ring_mcp_flexion",
+    "ring_pip_flexion",
+    "ring_dip_flexion",
+    "little_mcp_abduction",
+    "little_mcp_flexion",
+    "little_pip_flexion",
+    "little_dip_flexion",
 )
 """The 20 joint angles, four per finger."""
 
@@ -78,7 +93,13 @@ SEGMENT_LENGTHS = {
 }
 """Segment lengths (m) of each finger from its base keypoint to its tip, proximal first."""
 
-WRIST_TO_BASE = {"thumb": 0.0386, "index": 0.0906, "middle": 0.0947, "ring": 0.0861, "little": 0.0818}
+WRIST_TO_BASE = {
+    "thumb": 0.0386,
+    "index": 0.0906,
+    "middle": 0.0947,
+    "ring": 0.0861,
+    "little": 0.0818,
+}
 """Distance (m) from the wrist keypoint to each finger's first keypoint (CMC for the thumb, MCP
 for the others): MANO mean shape."""
 
@@ -89,10 +110,14 @@ _FINGER_SPLAY_DEG = {"index": 4.0, "middle": 0.0, "ring": -4.0, "little": -8.0}
 # Own estimate: extended, adducted fingers fan slightly around the middle finger.
 _THUMB_CMC_DIRECTION = (0.60, 0.70, -0.40)
 # Own estimate: the thumb CMC sits distal, radial and palmar of the wrist centre.
-_THUMB_REST_DIRECTION = (0.85, 0.45, -0.30)
-_THUMB_REST_NAIL = (-0.40, 0.80, 0.40)
-# Own estimate of the relaxed thumb: metacarpal distal-radial-palmar, nail facing radially and
-# dorsally, so that the pad faces the index finger (the built-in opposition).
+_THUMB_REST_DIRECTION = (0.92, 0.34, -0.17)
+_THUMB_REST_NAIL = (0.0, 0.87, 0.50)
+# Own estimate of the thumb at anatomical zero: metacarpal beside the index metacarpal, about 20°
+# radial and 10° palmar of the fingers axis, its nail facing radially (pad toward the index).
+THUMB_PRONATION_PER_ABDUCTION = 0.6
+"""Axial rotation (rad) of the thumb metacarpal per radian of palmar abduction: opposition turns the
+thumb pad toward the finger pads as the thumb leaves the palm plane (own estimate; the CMC saddle
+joint couples the two)."""
 
 SEGMENT_RADII = {
     "thumb": (0.0120, 0.0100, 0.0090),
@@ -112,19 +137,56 @@ TISSUE_COMPRESSION = 0.4
 """Share of two touching segments' summed radii that soft tissue may give before the overlap
 counts as self-intersection (fingers pressed together deform; bones never pass)."""
 
-# Grasp-type presets (degrees), per GRASP-taxonomy family (Feix et al. 2016): the closed posture a
-# person forms for that type. Rows: thumb (cmc_abd, cmc_flex, mcp, ip), then per finger
-# (abduction, mcp, pip, dip) for index, middle, ring, little.
+# Grasp-type presets (degrees), one per GRASP-taxonomy family (Feix et al. 2016). Each is the posture
+# the hand closes toward for that type: the fingers that take part flex far, so that closing stops at
+# the object, not at the preset; fingers that do not take part tuck into the palm. Rows: thumb
+# (cmc_abd, cmc_flex, mcp, ip), then (abduction, mcp, pip, dip) for index, middle, ring, little.
 _PRESETS_DEG = {
     "flat": ((0, 0, 0, 0), (0, 0, 0, 0), (0, 0, 0, 0), (0, 0, 0, 0), (0, 0, 0, 0)),
-    "open": ((40, -15, 0, 0), (8, 5, 10, 5), (0, 5, 10, 5), (-6, 5, 10, 5), (-12, 5, 10, 5)),
-    "power": ((20, 15, 30, 60), (0, 65, 85, 50), (0, 65, 85, 50), (0, 65, 85, 50), (0, 65, 85, 50)),
-    "hook": ((0, -10, 5, 5), (0, 15, 95, 60), (0, 15, 95, 60), (0, 15, 95, 60), (0, 15, 95, 60)),
-    "precision": ((15, 12, 30, 5), (4, 55, 35, 20), (0, 55, 35, 20), (-4, 55, 35, 20), (-8, 55, 35, 20)),
-    "tripod": ((15, 12, 38, 10), (4, 55, 45, 25), (0, 55, 45, 25), (0, 70, 90, 60), (0, 70, 90, 60)),
-    "pinch": ((10, -6, 37, 59), (2, 50, 60, 35), (0, 60, 80, 50), (0, 70, 90, 60), (0, 70, 90, 60)),
-    "lateral": ((0, 4, 10, 60), (0, 60, 85, 45), (0, 70, 90, 55), (0, 75, 95, 60), (0, 75, 95, 60)),
-    "spherical": ((25, 12, 25, 5), (10, 45, 50, 30), (0, 45, 50, 30), (-8, 45, 50, 30), (-15, 45, 50, 30)),
+    "open": ((10, -20, 0, 0), (8, 5, 10, 5), (0, 5, 10, 5), (-6, 5, 10, 5), (-12, 5, 10, 5)),
+    "power": (
+        (55, 15, 45, 70),
+        (0, 90, 100, 70),
+        (0, 90, 100, 70),
+        (0, 90, 100, 70),
+        (0, 90, 100, 70),
+    ),
+    "hook": (
+        (0, -10, 5, 5),
+        (0, 20, 100, 80),
+        (0, 20, 100, 80),
+        (0, 20, 100, 80),
+        (0, 20, 100, 80),
+    ),
+    "spherical": (
+        (65, 10, 40, 50),
+        (10, 90, 90, 70),
+        (0, 90, 90, 70),
+        (-8, 90, 90, 70),
+        (-15, 90, 90, 70),
+    ),
+    "precision": (
+        (45, 10, 40, 30),
+        (4, 80, 60, 40),
+        (0, 80, 60, 40),
+        (-4, 80, 60, 40),
+        (-8, 80, 60, 40),
+    ),
+    "tripod": (
+        (35, 10, 45, 20),
+        (4, 80, 60, 40),
+        (0, 80, 60, 40),
+        (0, 70, 90, 60),
+        (0, 70, 90, 60),
+    ),
+    "pinch": (
+        (25, -10, 45, 60),
+        (2, 75, 70, 45),
+        (0, 70, 90, 60),
+        (0, 70, 90, 60),
+        (0, 70, 90, 60),
+    ),
+    "lateral": ((0, 0, 20, 80), (0, 60, 85, 45), (0, 70, 90, 55), (0, 75, 95, 60), (0, 75, 95, 60)),
 }
 GRASP_TYPES = tuple(name for name in _PRESETS_DEG if name not in ("flat", "open"))
 """Closed grasp-type presets: power, hook, precision, tripod, pinch, lateral, spherical."""
@@ -163,7 +225,12 @@ class HumanHand:
     the tensors the model returns.
     """
 
-    def __init__(self, scale: float = 1.0, dtype: torch.dtype = torch.float32, device: str | torch.device = "cpu"):
+    def __init__(
+        self,
+        scale: float = 1.0,
+        dtype: torch.dtype = torch.float32,
+        device: str | torch.device = "cpu",
+    ):
         self.scale = float(scale)
         self.dtype = dtype
         self.device = torch.device(device)
@@ -176,7 +243,9 @@ class HumanHand:
             else:
                 lateral = _MCP_LATERAL[finger]
                 base = tensor([math.sqrt(WRIST_TO_BASE[finger] ** 2 - lateral**2), lateral, 0.0])
-                frame = axis_rotation(tensor([0.0, 0.0, 1.0]), tensor(math.radians(_FINGER_SPLAY_DEG[finger])))
+                frame = axis_rotation(
+                    tensor([0.0, 0.0, 1.0]), tensor(math.radians(_FINGER_SPLAY_DEG[finger]))
+                )
             bases.append(base * scale)
             rest_frames.append(frame)
             lengths.append(tensor(SEGMENT_LENGTHS[finger]) * scale)
@@ -187,7 +256,9 @@ class HumanHand:
         palmar = tensor([0.0, 0.0, -1.0])
         # CMC palmar abduction swings the metacarpal out of the palm plane toward the palm side;
         # CMC flexion swings it across the palm toward the little finger (about the palm normal).
-        self._thumb_abduction_axis = torch.nn.functional.normalize(torch.linalg.cross(thumb_dir, palmar), dim=0)
+        self._thumb_abduction_axis = torch.nn.functional.normalize(
+            torch.linalg.cross(thumb_dir, palmar), dim=0
+        )
         self._thumb_flexion_axis = palmar
         self._radii = torch.tensor([SEGMENT_RADII[f] for f in FINGERS], dtype=torch.float64) * scale
         self.lower = torch.tensor([lo for lo, _ in JOINT_LIMITS], dtype=dtype, device=self.device)
@@ -224,7 +295,9 @@ class HumanHand:
         if name not in _PRESETS_DEG:
             raise KeyError(f"unknown hand preset {name!r}; known: {', '.join(_PRESETS_DEG)}")
         degrees = [value for row in _PRESETS_DEG[name] for value in row]
-        return self.clamp(torch.tensor([math.radians(d) for d in degrees], dtype=self.dtype, device=self.device))
+        return self.clamp(
+            torch.tensor([math.radians(d) for d in degrees], dtype=self.dtype, device=self.device)
+        )
 
     def clamp(self, angles: torch.Tensor) -> torch.Tensor:
         """Clamp (..., 20) angles into the joint ranges."""
@@ -242,8 +315,13 @@ class HumanHand:
             a = angles[:, 4 * f : 4 * f + 4]
             rest = c["rest_frame"][f].expand(batch, 3, 3)
             if f == 0:
-                swing = axis_rotation(c["flexion_axis"], a[:, 1]) @ axis_rotation(c["abduction_axis"], a[:, 0])
-                frame = swing @ rest
+                swing = axis_rotation(c["flexion_axis"], a[:, 1]) @ axis_rotation(
+                    c["abduction_axis"], a[:, 0]
+                )
+                x_axis = torch.tensor([1.0, 0.0, 0.0], dtype=angles.dtype, device=angles.device)
+                # Pronation about the metacarpal's own axis (negative: the pad turns palmar).
+                pronation = axis_rotation(x_axis, -THUMB_PRONATION_PER_ABDUCTION * a[:, 0])
+                frame = swing @ rest @ pronation
                 flexions = (a[:, 2], a[:, 3])
             else:
                 frame = rest @ axis_rotation(z_axis, a[:, 0]) @ axis_rotation(y_axis, a[:, 1])
@@ -273,7 +351,9 @@ class HumanHand:
     def palm_center(self, wrist: torch.Tensor) -> torch.Tensor:
         """(B, 4, 4) -> (B, 3): mean of the wrist and the four finger MCPs (rigid in the hand frame)."""
         c = self._constants(wrist.dtype, wrist.device)
-        local = torch.cat([torch.zeros(1, 3, dtype=wrist.dtype, device=wrist.device), c["base"][1:]]).mean(0)
+        local = torch.cat(
+            [torch.zeros(1, 3, dtype=wrist.dtype, device=wrist.device), c["base"][1:]]
+        ).mean(0)
         return wrist[:, :3, :3] @ local + wrist[:, :3, 3]
 
     def rest_bone_lengths(self) -> torch.Tensor:
@@ -285,7 +365,9 @@ class HumanHand:
         """(5, 3) soft-tissue radius (m) of each finger's three segments."""
         return self._radii.to(dtype)
 
-    def collision_spheres(self, keypoints: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    def collision_spheres(
+        self, keypoints: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """Spheres that cover the hand's soft tissue, for contact and penetration tests.
 
         keypoints (B, 21, 3) -> centres (B, S, 3), radii (S,) m, and owner (S,): 0–4 for the
@@ -313,7 +395,9 @@ class HumanHand:
             for v in (0.15, 0.5, 0.85):
                 row = wrist + (index_mcp - wrist) * u * (1 - v) + (little_mcp - wrist) * u * v
                 centres.append(row)
-                radii.append(torch.as_tensor(PALM_RADIUS, dtype=keypoints.dtype, device=keypoints.device))
+                radii.append(
+                    torch.as_tensor(PALM_RADIUS, dtype=keypoints.dtype, device=keypoints.device)
+                )
                 owner.append(5)
         return (
             torch.stack(centres, dim=1),
@@ -371,7 +455,9 @@ class HumanHand:
         return overlap.flatten(1).amax(dim=1)
 
     # -- inverse kinematics ----------------------------------------------------------------------
-    def fit(self, keypoints: torch.Tensor, steps: int = 300, learning_rate: float = 0.02) -> HandFit:
+    def fit(
+        self, keypoints: torch.Tensor, steps: int = 300, learning_rate: float = 0.02
+    ) -> HandFit:
         """Fit wrist poses and angles to measured keypoints (B, 21, 3) by least squares (Adam).
 
         The wrist starts from the palm triangle of the data (wrist, index MCP, little MCP), the angles
@@ -422,7 +508,9 @@ def bone_lengths(keypoints: torch.Tensor) -> torch.Tensor:
     return (keypoints[:, 1:] - keypoints[:, parents]).norm(dim=-1)
 
 
-def segment_distances(a0: torch.Tensor, a1: torch.Tensor, b0: torch.Tensor, b1: torch.Tensor) -> torch.Tensor:
+def segment_distances(
+    a0: torch.Tensor, a1: torch.Tensor, b0: torch.Tensor, b1: torch.Tensor
+) -> torch.Tensor:
     """Closest distance between every segment a (B, S, 3)->(B, S, 3) and every b (B, T, 3) -> (B, S, T)."""
     p = a0[:, :, None]
     d1 = (a1 - a0)[:, :, None]
@@ -443,13 +531,29 @@ def segment_distances(a0: torch.Tensor, a1: torch.Tensor, b0: torch.Tensor, b1: 
     return closest.norm(dim=-1)
 
 
-def human_keypoints(wrist: torch.Tensor, angles: torch.Tensor, hand: HumanHand | None = None) -> torch.Tensor:
+def human_keypoints(
+    wrist: torch.Tensor, angles: torch.Tensor, hand: HumanHand | None = None
+) -> torch.Tensor:
     """Functional form of `HumanHand.keypoints`: wrist (B, 4, 4), angles (B, 20) -> (B, 21, 3)."""
     return (hand or HumanHand(dtype=angles.dtype, device=angles.device)).keypoints(wrist, angles)
 
 
 __all__ = [
-    "FINGERS", "FINGERTIP_KEYPOINTS", "GRASP_TYPES", "JOINT_LIMITS", "JOINT_NAMES", "KEYPOINT_NAMES",
-    "KEYPOINT_PARENTS", "NUM_JOINTS", "SEGMENT_LENGTHS", "SEGMENT_RADII", "WRIST_TO_BASE",
-    "HandFit", "HandPlausibility", "HumanHand", "bone_lengths", "human_keypoints", "segment_distances",
+    "FINGERS",
+    "FINGERTIP_KEYPOINTS",
+    "GRASP_TYPES",
+    "JOINT_LIMITS",
+    "JOINT_NAMES",
+    "KEYPOINT_NAMES",
+    "KEYPOINT_PARENTS",
+    "NUM_JOINTS",
+    "SEGMENT_LENGTHS",
+    "SEGMENT_RADII",
+    "WRIST_TO_BASE",
+    "HandFit",
+    "HandPlausibility",
+    "HumanHand",
+    "bone_lengths",
+    "human_keypoints",
+    "segment_distances",
 ]

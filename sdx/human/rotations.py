@@ -23,7 +23,9 @@ def axis_angle_matrix(axis_angle: torch.Tensor) -> torch.Tensor:
     axis = axis_angle / safe
     x, y, z = axis.unbind(-1)
     zero = torch.zeros_like(x)
-    skew = torch.stack([zero, -z, y, z, zero, -x, -y, x, zero], dim=-1).reshape(*axis.shape[:-1], 3, 3)
+    skew = torch.stack([zero, -z, y, z, zero, -x, -y, x, zero], dim=-1).reshape(
+        *axis.shape[:-1], 3, 3
+    )
     sin = torch.sin(angle)[..., None]
     cos = torch.cos(angle)[..., None]
     eye = torch.eye(3, dtype=axis_angle.dtype, device=axis_angle.device).expand(skew.shape)
@@ -32,7 +34,9 @@ def axis_angle_matrix(axis_angle: torch.Tensor) -> torch.Tensor:
     if small.any():
         x, y, z = axis_angle.unbind(-1)
         zero = torch.zeros_like(x)
-        first_order = eye + torch.stack([zero, -z, y, z, zero, -x, -y, x, zero], -1).reshape(skew.shape)
+        first_order = eye + torch.stack([zero, -z, y, z, zero, -x, -y, x, zero], -1).reshape(
+            skew.shape
+        )
         rotation = torch.where(small, first_order, rotation)
     return rotation
 
@@ -57,9 +61,15 @@ def quaternion_wxyz_matrix(quaternion: np.ndarray) -> np.ndarray:
     w, x, y, z = np.moveaxis(q, -1, 0)
     return np.stack(
         [
-            1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-            2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-            2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y),
+            1 - 2 * (y * y + z * z),
+            2 * (x * y - w * z),
+            2 * (x * z + w * y),
+            2 * (x * y + w * z),
+            1 - 2 * (x * x + z * z),
+            2 * (y * z - w * x),
+            2 * (x * z - w * y),
+            2 * (y * z + w * x),
+            1 - 2 * (x * x + y * y),
         ],
         axis=-1,
     ).reshape(*q.shape[:-1], 3, 3)

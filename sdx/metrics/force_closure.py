@@ -13,15 +13,16 @@ starts from a 6-simplex of well spread wrenches, and repeats: take the facet of 
 origin (normal w, offset b), query the support h(w) = max_k w^T g_k; if h(w) - b <= tol stop,
 else add the support point (beneath–beyond: drop the facets it sees, cone the horizon to it).
 Because Q is inside conv(W), b is a lower bound of Q1 and h(w) an upper bound, so the returned
-value is certified: Q1 in [q1, q1 + gap] with gap <= tol (`ForceClosureResult.gap`). At most
+value is certified: Q1 in [q1, q1 + gap] with gap <= tol (`ForceClosureResult.gap`), tol =
+GAP_TOLERANCE times the largest wrench norm. At most
 |W| - 7 points are ever added; only the part of the hull near its nearest facet is built, which
 is what makes it fast compared with a full hull. A grasp whose horizon bookkeeping fails the
 consistency check (a numerically near-degenerate hull) is recomputed with scipy's Qhull.
 
 Degenerate grasps return 0 with a reason, never an exception: fewer than 3 contacts (two point
 contacts cannot resist torque about the line through them), wrenches that do not span 6-D
-(coplanar, for example with mu = 0), the origin outside the hull (no force closure), or a hull
-that Qhull rejects.
+(coplanar, for example with mu = 0), the origin outside the hull (no force closure), a hull
+that Qhull rejects, or non-finite input (a NaN normal).
 
     >>> result = force_closure_q1(points, normals, mask, friction=0.5)
     >>> result.q1            # (B,) float64, 0 where there is no force closure
@@ -37,20 +38,25 @@ import numpy as np
 from sdx.metrics.wrenches import DEFAULT_FRICTION, DEFAULT_NUM_EDGES, _as_numpy, primitive_wrenches
 
 GAP_TOLERANCE = 1e-9
-"""Stop when the support in the nearest facet's normal exceeds its offset by at most this (units of Q1)."""
+"""Stop when the support in the nearest facet's normal exceeds its offset by at most this, times
+the grasp's largest wrench norm (about 1.1 for mu = 0.5): the certified error of Q1."""
 VISIBILITY_TOLERANCE = 1e-11
-"""A point sees a facet when it lies more than this beyond the facet's hyperplane (units of W)."""
+"""A point sees a facet when it lies more than this (times the largest wrench norm) beyond it."""
 RANK_TOLERANCE = 1e-9
 """Relative spread below which the wrenches are taken not to span 6-D."""
 MIN_CONTACTS = 3
 """Fewest point contacts with friction that can be in force closure."""
 
-REASONS = ("closure", "no_closure", "too_few_contacts", "degenerate_wrenches", "qhull_rejected")
+REASONS = ("closure", "no_closure", "too_few_contacts", "degenerate_wrenches", "qhull_rejected", "non_finite")
 """Values of `ForceClosureResult.reason`."""
 
 # For a 6-vertex facet row, the positions that remain when position q is dropped; its first
 # five rows, first four columns, do the same for a 5-vertex ridge.
 _OTHER_POSITIONS = np.array([[j for j in range(6) if j != q] for q in range(6)])
+# A new facet built on the ridge opposite old slot q keeps old slots _OTHER_POSITIONS[q]; across
+# its slot j lies the new facet of old ridge o = _OTHER_POSITIONS[q][j] (when that is a horizon
+# ridge too), in which the shared ridge is opposite old slot q, renumbered without o.
+_NEAR_BACK = np.array([[q - (q > o) for o in _OTHER_POSITIONS[q]] for q in range(6)])
 
 
 @dataclass(frozen=True)
@@ -65,6 +71,9 @@ class ForceClosureResult:
     """(B,) str, one of REASONS."""
     iterations: np.ndarray
     """(B,) int, points the expanding-polytope search added (-1 where it did not run)."""
+    direction: np.ndarray
+    """(B, 6) unit wrench direction w attaining the minimum (the nearest hull facet's normal)
+    where there is closure; for "no_closure" a direction with max_k w.g_k <= 0; else 0."""
 
     @property
     def closure(self) -> np.ndarray:
@@ -104,7 +113,10 @@ def force_closure_q1(
         reason[few] = "too_few_contacts"
         q1 = np.where(few, 0.0, result.q1)
         gap = np.where(few, 0.0, result.gap)
-        result = ForceClosureResult(q1=q1, gap=gap, reason=reason, iterations=result.iterations)
+        direction = np.where(few[:, None], 0.0, result.direction)
+        result = ForceClosureResult(
+            q1=q1, gap=gap, reason=reason, iterations=result.iterations, direction=direction
+        )
     return result
 
 
@@ -128,9 +140,14 @@ def q1_from_wrenches(wrenches, valid=None, tolerance: float = GAP_TOLERANCE) -> 
     gap = np.zeros(batch)
     reason = np.full(batch, "no_closure", dtype="<U20")
     iterations = np.full(batch, -1, dtype=np.int64)
+    direction = np.zeros((batch, 6))
 
     empty = ~valid.any(1)
     reason[empty] = "too_few_contacts"
+    # A NaN or infinite wrench (say, from a zero normal) makes the grasp unmeasurable.
+    broken = (valid & ~np.isfinite(wrenches).all(-1)).any(1)
+    reason[broken] = "non_finite"
+    empty |= broken
     # Padding rows become copies of a real wrench: a duplicate never changes the hull.
     first_valid = np.argmax(valid, axis=1)
     filled = np.where(valid[..., None], wrenches, wrenches[np.arange(batch), first_valid][:, None])
@@ -141,9 +158,11 @@ def q1_from_wrenches(wrenches, valid=None, tolerance: float = GAP_TOLERANCE) -> 
         reason[todo[~spans]] = "degenerate_wrenches"
         run = todo[spans]
         if len(run):
-            sub_q1, sub_gap, sub_reason, sub_iter = _expanding_polytope(filled[run], simplex[spans], tolerance)
-            q1[run], gap[run], reason[run], iterations[run] = sub_q1, sub_gap, sub_reason, sub_iter
-    return ForceClosureResult(q1=q1, gap=gap, reason=reason, iterations=iterations)
+            found = _expanding_polytope(filled[run], simplex[spans], tolerance)
+            q1[run], gap[run], reason[run], iterations[run], direction[run] = found
+    return ForceClosureResult(
+        q1=q1, gap=gap, reason=reason, iterations=iterations, direction=direction
+    )
 
 
 def _initial_simplex(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -159,7 +178,7 @@ def _initial_simplex(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     first = np.argmax(((points - centre) ** 2).sum(-1), axis=1)
     ids = [first]
     residual = points - points[rows, first][:, None]
-    squared = (residual**2).sum(-1)  # (B, K) squared distance to the affine hull so far
+    squared = np.einsum("bkd,bkd->bk", residual, residual)  # (B, K) to the affine hull so far
     spans = np.ones(batch, dtype=bool)
     for _ in range(6):
         nxt = np.argmax(squared, axis=1)
@@ -168,13 +187,14 @@ def _initial_simplex(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         direction = residual[rows, nxt] / np.maximum(best, 1e-300)[:, None]
         along = np.einsum("bkd,bd->bk", residual, direction)
         residual -= along[..., None] * direction[:, None]
-        squared -= along**2
+        # Recomputed rather than downdated: the downdate cancels badly for duplicate points.
+        squared = np.einsum("bkd,bkd->bk", residual, residual)
         ids.append(nxt)
     return np.stack(ids, axis=1), spans
 
 
-def _simplex_facets(points: np.ndarray, simplex: np.ndarray):
-    """The 7 facets of each grasp's initial simplex as flat facet-table rows.
+def _simplex_facets(points: np.ndarray, simplex: np.ndarray) -> tuple[dict, np.ndarray]:
+    """The 7 facets of each grasp's initial simplex as facet-table columns, and `labelled`.
 
     Facet rows hold vertex *labels* (0-6 for the simplex, then one per added point in order),
     so a row is always sorted; `labelled` (B, K, 6) maps labels back to coordinates.
@@ -191,70 +211,93 @@ def _simplex_facets(points: np.ndarray, simplex: np.ndarray):
     # Facet j omits label j; it contains label (j + 1) % 7.
     offsets = np.einsum("bfd,bfd->bf", normals, vertices[:, (np.arange(7) + 1) % 7])
     others = np.array([[i for i in range(7) if i != j] for j in range(7)])  # (7, 6)
-    # Across the ridge without label i lies the facet that omits i.
-    facet_neighbours = others[None] + 7 * rows[:, None, None]
+    # Across the ridge without label i lies the facet that omits i; in that facet the ridge is
+    # opposite label j, at slot j (j < i) or j - 1.
+    back = np.array([[j if j < i else j - 1 for i in others[j]] for j in range(7)])
     labelled = np.zeros((batch, count, 6))
     labelled[:, :7] = vertices
-    grasp = np.repeat(rows, 7)
-    facet_vertices = np.broadcast_to(others, (batch, 7, 6)).reshape(-1, 6).copy()
-    return (grasp, facet_vertices, facet_neighbours.reshape(-1, 6),
-            normals.reshape(-1, 6), offsets.reshape(-1), labelled)
+    columns = {
+        "grasp": np.repeat(rows, 7),
+        "vertices": np.broadcast_to(others, (batch, 7, 6)).reshape(-1, 6).copy(),
+        "neighbours": (others[None] + 7 * rows[:, None, None]).reshape(-1, 6),
+        "back": np.broadcast_to(back, (batch, 7, 6)).reshape(-1, 6).copy(),
+        "normals": normals.reshape(-1, 6),
+        "offsets": offsets.reshape(-1),
+    }
+    return columns, labelled
 
 
 class _FacetTable:
     """The facets of every grasp's polytope Q in one flat table, rows reused as facets die.
 
-    Row r: `grasp[r]` (the dummy grasp B for a free row), `vertices[r]` six sorted vertex
-    labels, `neighbours[r, j]` the row across the ridge opposite `vertices[r, j]`, and the
-    plane `normals[r] . x = offsets[r]` with Q on the side below. Free rows have offset +inf,
-    so they are never nearest and never seen.
+    Row r: `grasp[r]` (the dummy grasp B for a free row); `vertices[r]` six sorted vertex
+    labels; `neighbours[r, j]` the row across the ridge opposite `vertices[r, j]` and
+    `back[r, j]` the slot of that ridge in the neighbour; the plane
+    `normals[r] . x = offsets[r]` with Q below it; `masks[r]` the labels as a bitmask when
+    they fit in 62 bits. Free rows have offset +inf, so they are never nearest and never seen.
     """
 
-    def __init__(self, grasp, vertices, neighbours, normals, offsets, batch: int):
+    FILL = {
+        "grasp": None,
+        "vertices": 0,
+        "neighbours": 0,
+        "back": 0,
+        "normals": 0.0,
+        "offsets": np.inf,
+        "masks": 0,
+    }
+
+    def __init__(self, columns: dict, batch: int, capacity: int):
         self.batch = batch
-        self.grasp, self.vertices, self.neighbours = grasp, vertices, neighbours
-        self.normals, self.offsets = normals, offsets
-        self.end = len(grasp)  # rows at or beyond `end` are unused capacity
+        self.end = len(columns["grasp"])  # rows at or beyond `end` are unused capacity
         self.free = np.zeros(0, dtype=np.int64)  # free rows below `end`
+        self.columns = {
+            name: _resized(column, max(capacity, self.end), self.end, self._fill(name))
+            for name, column in columns.items()
+        }
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        try:
+            return self.__dict__["columns"][name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def _fill(self, name: str):
+        return self.batch if name == "grasp" else self.FILL[name]
 
     def rows_for(self, count: int) -> np.ndarray:
         """Reserve `count` rows: free rows first, then fresh ones (growing the arrays)."""
         reuse = self.free[:count]
         self.free = self.free[count:]
         fresh = count - len(reuse)
-        if self.end + fresh > len(self.grasp):
-            self._grow(self.end + fresh)
+        capacity = len(self.columns["grasp"])
+        if self.end + fresh > capacity:
+            capacity = max(self.end + fresh, 2 * capacity)
+            self.columns = {
+                name: _resized(column, capacity, self.end, self._fill(name))
+                for name, column in self.columns.items()
+            }
         rows = np.concatenate([reuse, np.arange(self.end, self.end + fresh)])
         self.end += fresh
         return rows
 
     def release(self, rows: np.ndarray) -> None:
-        self.grasp[rows] = self.batch
-        self.offsets[rows] = np.inf
+        self.columns["grasp"][rows] = self.batch
+        self.columns["offsets"][rows] = np.inf
         self.free = np.concatenate([self.free, rows])
-
-    def _grow(self, needed: int) -> None:
-        capacity = max(needed, 2 * len(self.grasp))
-        end = self.end
-        self.grasp = _resized(self.grasp, capacity, end, self.batch)
-        self.vertices = _resized(self.vertices, capacity, end, 0)
-        self.neighbours = _resized(self.neighbours, capacity, end, 0)
-        self.normals = _resized(self.normals, capacity, end, 0.0)
-        self.offsets = _resized(self.offsets, capacity, end, np.inf)
 
     def compact(self) -> None:
         """Move live rows to the front when free rows are most of the table (links renumbered)."""
         if len(self.free) * 2 < self.end:
             return
-        live = np.nonzero(self.grasp[:self.end] < self.batch)[0]
+        live = np.nonzero(self.columns["grasp"][: self.end] < self.batch)[0]
         remap = np.full(self.end, -1, dtype=np.int64)
         remap[live] = np.arange(len(live))
         count = len(live)
-        self.neighbours[:count] = remap[self.neighbours[live]]
-        for name, fill in (("grasp", self.batch), ("vertices", 0), ("normals", 0.0), ("offsets", np.inf)):
-            column = getattr(self, name)
-            column[:count] = column[live]
-            column[count:self.end] = fill
+        for name, column in self.columns.items():
+            moved = column[live]
+            column[:count] = remap[moved] if name == "neighbours" else moved
+            column[count : self.end] = self._fill(name)
         self.end = count
         self.free = np.zeros(0, dtype=np.int64)
 
@@ -268,10 +311,12 @@ def _resized(column: np.ndarray, capacity: int, end: int, fill) -> np.ndarray:
 def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: float):
     """Run the batched expanding-polytope search; see the module docstring.
 
-    points (B, K, 6), simplex (B, 7) -> q1 (B,), gap (B,), reason (B,), iterations (B,).
+    points (B, K, 6), simplex (B, 7) -> q1 (B,), gap (B,), reason (B,), iterations (B,),
+    direction (B, 6).
     """
     batch, count, _ = points.shape
     scale = np.maximum(np.linalg.norm(points, axis=-1).max(1), 1e-300)  # (B,)
+    best_direction = np.zeros((batch, 6))
     scale_ext = np.append(scale, 1.0)  # index `batch` is the free rows' dummy grasp
     interior = points[np.arange(batch)[:, None], simplex].mean(1)  # stays inside Q as it grows
     q1 = np.zeros(batch)
@@ -281,9 +326,11 @@ def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: floa
     failed = np.zeros(batch, dtype=bool)
     keys = _SubRidgeKeys(batch, count)
 
-    *table_rows, labelled = _simplex_facets(points, simplex)
-    table = _FacetTable(*table_rows, batch=batch)
-    table._grow(64 * batch)  # typical peak: a few hundred facets per grasp, half of them alive
+    columns, labelled = _simplex_facets(points, simplex)
+    if keys.bitmask:
+        columns["masks"] = np.left_shift(np.int64(1), columns["vertices"]).sum(1)
+    # Typical peak: a few hundred facets per grasp, half of them alive at once.
+    table = _FacetTable(columns, batch=batch, capacity=64 * batch)
     labels = np.full(batch, 7, dtype=np.int64)  # next free label per grasp
     apex_point = np.zeros((batch + 1, 6))
     running = np.ones(batch, dtype=bool)
@@ -313,13 +360,15 @@ def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: floa
             # The certificate needs the final facet's plane through its own six vertices.
             tight, rows = current[closed], seed_rows[closed]
             corners = labelled[tight[:, None], table.vertices[rows]]
-            residual = np.abs(np.einsum("hvd,hd->hv", corners, table.normals[rows])
-                              - offsets[rows][:, None]).max(1)
+            residual = np.abs(
+                np.einsum("hvd,hd->hv", corners, table.normals[rows]) - offsets[rows][:, None]
+            ).max(1)
             failed[tight[residual > 1e3 * tolerance * scale[tight]]] = True
         finished = current[done]
         q1[finished] = np.where(closed[done], offset[done], 0.0)
         gap[finished] = np.where(closed[done], height[done] - offset[done], 0.0)
         reason[current[closed]] = "closure"
+        best_direction[finished] = direction[done]
         running[finished] = False
         if len(finished):
             stopped = np.zeros(batch + 1, dtype=bool)
@@ -338,7 +387,11 @@ def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: floa
         iterations[grow] += 1
 
         # 3. Facets the new point sees, and their horizon ridges.
-        normals, neighbours, vertices = table.normals[:end], table.neighbours[:end], table.vertices[:end]
+        normals, neighbours, vertices = (
+            table.normals[:end],
+            table.neighbours[:end],
+            table.vertices[:end],
+        )
         seen = np.einsum("fd,fd->f", normals, apex_point[grasp]) - offsets  # distance beyond
         visible = seen > VISIBILITY_TOLERANCE * scale_ext[grasp]
         seen_facets = np.nonzero(visible)[0]
@@ -346,21 +399,23 @@ def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: floa
         seen_local, horizon_slot = np.nonzero(horizon)
         horizon_facet = seen_facets[seen_local]
         outside = neighbours[horizon_facet, horizon_slot]  # the unseen facet across each ridge
+        outside_slot = table.back[horizon_facet, horizon_slot]  # that ridge's slot in `outside`
         horizon_grasp = grasp[horizon_facet]
         h_count = len(horizon_facet)
 
         # 4. New facets: the horizon ridge plus the new point, which has the largest label, so
         # the row stays sorted with the new point last (slot 5).
-        old_rows = vertices[horizon_facet]
         keep_slots = _OTHER_POSITIONS[horizon_slot]  # (H, 5) old slots kept, in order
         new_vertices = np.empty((h_count, 6), dtype=np.int64)
-        new_vertices[:, :5] = np.take_along_axis(old_rows, keep_slots, axis=1)
+        new_vertices[:, :5] = vertices.ravel()[6 * horizon_facet[:, None] + keep_slots]
         new_vertices[:, 5] = apex_label[horizon_grasp]
         # Rotating the seen facet's hyperplane about the ridge until it meets the new point:
         # its normal is a combination of the two facets' normals that share the ridge.
         a_seen = seen[horizon_facet]
         a_outside = seen[outside]
-        new_normals = a_seen[:, None] * normals[outside] - a_outside[:, None] * normals[horizon_facet]
+        new_normals = (
+            a_seen[:, None] * normals[outside] - a_outside[:, None] * normals[horizon_facet]
+        )
         new_offsets = a_seen * offsets[outside] - a_outside * offsets[horizon_facet]
         length = np.sqrt(np.einsum("hd,hd->h", new_normals, new_normals))
         new_normals /= np.maximum(length, 1e-300)[:, None]
@@ -372,26 +427,48 @@ def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: floa
         redo = np.nonzero(cancelled | wrong_side)[0]
         bad = np.zeros(batch + 1, dtype=bool)
         if len(redo):
-            bad_plane = _refit_planes(labelled, horizon_grasp, new_vertices, new_normals, new_offsets,
-                                      interior, scale, redo)
+            bad_plane = _refit_planes(
+                labelled,
+                horizon_grasp,
+                new_vertices,
+                new_normals,
+                new_offsets,
+                interior,
+                scale,
+                redo,
+            )
             bad[horizon_grasp[bad_plane]] = True
+        if keys.bitmask:
+            ridge_masks = table.masks[horizon_facet] - np.left_shift(
+                np.int64(1), vertices[horizon_facet, horizon_slot]
+            )
+            new_masks = ridge_masks + np.left_shift(np.int64(1), new_vertices[:, 5])
 
         # 5. Neighbours among the new facets: two share each ridge through the new point. The
-        # ridge opposite new slot j drops old slot keep_slots[:, j]; when the seen facet's ridge
-        # there is a horizon ridge too, the partner is that ridge's new facet.
-        new_rows = np.empty(h_count, dtype=np.int64)
-        local_new = np.full(horizon.shape, -1, dtype=np.int64)  # (V, 6) -> row of its new facet
-        slot_in_outside = np.argmax(neighbours[outside] == horizon_facet[:, None], axis=1)
+        # ridge opposite new slot j drops old slot o = keep_slots[:, j]; when the seen facet's
+        # ridge o is a horizon ridge too, the partner is that ridge's new facet, in which the
+        # shared ridge is opposite the old vertex at slot horizon_slot (renumbered without o).
         table.release(seen_facets)
-        new_rows[:] = table.rows_for(h_count)
+        new_rows = table.rows_for(h_count)
+        local_new = np.full(horizon.shape, -1, dtype=np.int64)  # (V, 6) -> row of its new facet
         local_new[seen_local, horizon_slot] = new_rows
         new_neighbours = np.empty((h_count, 6), dtype=np.int64)
+        new_back = np.empty((h_count, 6), dtype=np.int64)
         partner = local_new[seen_local[:, None], keep_slots]  # (H, 5)
         new_neighbours[:, :5] = partner
+        new_back[:, :5] = _NEAR_BACK[horizon_slot]
         new_neighbours[:, 5] = outside
+        new_back[:, 5] = outside_slot
         far_facet, far_slot = np.nonzero(partner < 0)
         if len(far_facet):
-            key = keys(horizon_grasp, new_vertices, far_facet, far_slot)
+            if keys.bitmask:
+                key = (
+                    ridge_masks[far_facet]
+                    - np.left_shift(np.int64(1), new_vertices[far_facet, far_slot])
+                    + np.left_shift(horizon_grasp[far_facet], keys.count)
+                )
+            else:
+                key = keys(horizon_grasp, new_vertices, far_facet, far_slot)
             sort = np.argsort(key)
             sorted_key = key[sort]
             paired = len(sort) % 2 == 0 and np.array_equal(sorted_key[0::2], sorted_key[1::2])
@@ -399,40 +476,48 @@ def _expanding_polytope(points: np.ndarray, simplex: np.ndarray, tolerance: floa
                 paired = not np.any(sorted_key[2::2] == sorted_key[1:-1:2])
             if paired:
                 first, second = sort[0::2], sort[1::2]
-                new_neighbours[far_facet[first], far_slot[first]] = new_rows[far_facet[second]]
-                new_neighbours[far_facet[second], far_slot[second]] = new_rows[far_facet[first]]
+                flat = 6 * far_facet + far_slot
+                neighbour_flat, back_flat = new_neighbours.reshape(-1), new_back.reshape(-1)
+                neighbour_flat[flat[first]] = new_rows[far_facet[second]]
+                neighbour_flat[flat[second]] = new_rows[far_facet[first]]
+                back_flat[flat[first]] = far_slot[second]
+                back_flat[flat[second]] = far_slot[first]
             else:
                 bad[horizon_grasp[far_facet[_unpaired(sorted_key)[np.argsort(sort)]]]] = True
 
         # 6. Write the new facets; the unseen facet across each horizon ridge now borders them.
-        table.neighbours[outside, slot_in_outside] = new_rows
+        table.neighbours[outside, outside_slot] = new_rows
+        table.back[outside, outside_slot] = 5
         table.grasp[new_rows] = horizon_grasp
         table.vertices[new_rows] = new_vertices
         table.neighbours[new_rows] = new_neighbours
+        table.back[new_rows] = new_back
         table.normals[new_rows] = new_normals
         table.offsets[new_rows] = new_offsets
+        if keys.bitmask:
+            table.masks[new_rows] = new_masks
         if bad[:batch].any():
             failed |= bad[:batch]
             running &= ~bad[:batch]
-            table.release(np.nonzero(bad[table.grasp[:table.end]])[0])
+            table.release(np.nonzero(bad[table.grasp[: table.end]])[0])
 
     if failed.any():
         rows = np.nonzero(failed)[0]
-        q1[rows], gap[rows], reason[rows] = _qhull_q1(points[rows])
+        q1[rows], gap[rows], reason[rows], best_direction[rows] = _qhull_q1(points[rows])
         iterations[rows] = -1
-    return q1, gap, reason, iterations
+    return q1, gap, reason, iterations, best_direction
 
 
 class _SubRidgeKeys:
     """Exact integer keys of (grasp, four vertex labels) for pairing new facets' ridges.
 
-    With few enough labels the key is the grasp id above a bitmask of the labels; otherwise
-    a base-K number of the four sorted labels.
+    With few enough labels (`bitmask`) the key is the grasp id above a bitmask of the labels,
+    computed in the search from the masks the facet table carries; otherwise this object
+    builds a base-K number of the four sorted labels.
     """
 
     def __init__(self, batch: int, count: int):
-        grasp_bits = int(batch).bit_length()
-        self.bitmask = count + grasp_bits <= 62
+        self.bitmask = count + int(batch).bit_length() <= 62
         self.count = np.int64(count)
         if not self.bitmask and float(batch) * float(count) ** 4 >= 2.0**62:
             raise ValueError("too many wrenches per grasp for the facet keys; split the batch")
@@ -443,11 +528,7 @@ class _SubRidgeKeys:
         grasp (H,), ridges (H, >=5) with the horizon ridge's five sorted labels first,
         facet (N,), slot (N,) in 0..4 -> (N,) int64.
         """
-        ridges = ridges[:, :5]
-        if self.bitmask:
-            ridge_bits = np.left_shift(np.int64(1), ridges).sum(1) + np.left_shift(grasp, self.count)
-            return ridge_bits[facet] - np.left_shift(np.int64(1), ridges[facet, slot])
-        rest = np.take_along_axis(ridges[facet], _OTHER_POSITIONS[:5, :4][slot], axis=1)
+        rest = np.take_along_axis(ridges[facet, :5], _OTHER_POSITIONS[:5, :4][slot], axis=1)
         key = grasp[facet].astype(np.int64)
         for j in range(4):
             key = key * self.count + rest[:, j]
@@ -486,11 +567,12 @@ def _refit_planes(labelled, grasp, vertices, normals, offsets, interior, scale, 
 def _qhull_q1(points: np.ndarray):
     """Q1 from a full Qhull hull, one grasp at a time: the fallback for near-degenerate hulls.
 
-    points (N, K, 6) -> q1 (N,), gap (N,), reason (N,).
+    points (N, K, 6) -> q1 (N,), gap (N,), reason (N,), direction (N, 6).
     """
     from scipy.spatial import ConvexHull, QhullError
 
     q1 = np.zeros(len(points))
+    direction = np.zeros((len(points), 6))
     reason = np.full(len(points), "no_closure", dtype="<U20")
     for i, grasp_points in enumerate(points):
         try:
@@ -499,15 +581,22 @@ def _qhull_q1(points: np.ndarray):
             reason[i] = "qhull_rejected"
             continue
         distance = -hull.equations[:, -1]  # equations: n.x + c <= 0 inside, |n| = 1
-        nearest = float(distance.min())
-        if nearest > 0:
-            q1[i] = nearest
+        nearest = int(np.argmin(distance))
+        direction[i] = hull.equations[nearest, :6]
+        if distance[nearest] > 0:
+            q1[i] = float(distance[nearest])
             reason[i] = "closure"
-    return q1, np.zeros(len(points)), reason
+    return q1, np.zeros(len(points)), reason, direction
 
 
-def q1_qhull(points, normals, mask=None, friction: float = DEFAULT_FRICTION,
-             num_edges: int = DEFAULT_NUM_EDGES, torque_origin=None) -> np.ndarray:
+def q1_qhull(
+    points,
+    normals,
+    mask=None,
+    friction: float = DEFAULT_FRICTION,
+    num_edges: int = DEFAULT_NUM_EDGES,
+    torque_origin=None,
+) -> np.ndarray:
     """Reference Q1 through scipy's Qhull (slow: one full 6-D hull per grasp), (B,) float64.
 
     Same arguments as `force_closure_q1`; kept as an independent check of the fast search.
@@ -520,6 +609,6 @@ def q1_qhull(points, normals, mask=None, friction: float = DEFAULT_FRICTION,
     for i in range(batch):
         if mask[i].sum() < MIN_CONTACTS:
             continue
-        q1, _, _ = _qhull_q1(wrenches[i][valid[i]][None])
+        q1, _, _, _ = _qhull_q1(wrenches[i][valid[i]][None])
         out[i] = q1[0]
     return out

@@ -19,6 +19,9 @@ Conventions (DESIGN.md §4, with the choices it leaves open made here):
   divided by the characteristic length L = mean distance of the valid contacts from their
   centroid, so forces and torques are commensurate and the metric is scale free.
 
+Functions take numpy arrays or torch tensors; given tensors they return tensors and are
+differentiable (the torch path is the one implementation, numpy input runs it in float64).
+
     >>> wrenches, valid = primitive_wrenches(points, normals, friction=0.5)   # (B, C*8, 6)
 """
 
@@ -41,25 +44,46 @@ def _as_numpy(x) -> np.ndarray:
     return np.asarray(x, dtype=np.float64)
 
 
-def contact_centroid(points: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """Centroid of the valid contacts: points (B, C, 3), mask (B, C) -> (B, 3)."""
-    weight = mask.astype(np.float64)
-    count = np.maximum(weight.sum(1, keepdims=True), 1.0)
+def _as_tensor(x, like: torch.Tensor | None = None) -> torch.Tensor:
+    if isinstance(x, torch.Tensor):
+        return x
+    array = np.asarray(x)
+    if not array.flags.writeable:  # e.g. a broadcast view: torch wants memory it may write
+        array = array.copy()
+    tensor = torch.as_tensor(array)
+    if like is not None:
+        return tensor.to(like.device, like.dtype if tensor.is_floating_point() else tensor.dtype)
+    return tensor.double() if tensor.is_floating_point() else tensor
+
+
+def _contact_mask(mask, points: torch.Tensor) -> torch.Tensor:
+    if mask is None:
+        return torch.ones(points.shape[:2], dtype=torch.bool, device=points.device)
+    return _as_tensor(mask).to(points.device).bool()
+
+
+def contact_centroid(points: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+    """Centroid (m) of the valid contacts: points (B, C, 3), mask (B, C) bool -> (B, 3)."""
+    weight = mask.to(points.dtype)
+    count = weight.sum(1, keepdim=True).clamp_min(1.0)
     return (points * weight[..., None]).sum(1) / count
 
 
-def characteristic_length(points: np.ndarray, mask: np.ndarray) -> np.ndarray:
+def characteristic_length(points, mask=None):
     """Mean distance (m) of the valid contacts from their centroid: (B, C, 3), (B, C) -> (B,).
 
     This is the length that divides torques in the primitive wrenches (DESIGN.md §4).
     """
-    centre = contact_centroid(points, mask)
-    radius = np.linalg.norm(points - centre[:, None], axis=-1)
-    count = np.maximum(mask.sum(1), 1)
-    return (radius * mask).sum(1) / count
+    numpy_in = not isinstance(points, torch.Tensor)
+    points = _as_tensor(points)
+    mask = _contact_mask(mask, points)
+    radius = (points - contact_centroid(points, mask)[:, None]).norm(dim=-1)
+    weight = mask.to(points.dtype)
+    length = (radius * weight).sum(1) / weight.sum(1).clamp_min(1.0)
+    return length.numpy() if numpy_in else length
 
 
-def tangent_frames(points: np.ndarray, normals: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def tangent_frames(points: torch.Tensor, normals: torch.Tensor, mask: torch.Tensor):
     """Orthonormal tangent axes (u, v) at each contact, both (B, C, 3), with u x v = n.
 
     u points towards the valid contact whose offset has the longest component in the tangent
@@ -68,40 +92,52 @@ def tangent_frames(points: np.ndarray, normals: np.ndarray, mask: np.ndarray) ->
     world axis least aligned with n is used instead.
     """
     offset = points[:, None, :, :] - points[:, :, None, :]  # (B, C_i, C_j, 3): p_j - p_i
-    along = np.einsum("bijd,bid->bij", offset, normals)
-    tangential = offset - along[..., None] * normals[:, :, None, :]
-    length = np.linalg.norm(tangential, axis=-1)
-    length = np.where(mask[:, None, :], length, -1.0)
-    best = np.argmax(length, axis=2)  # (B, C)
-    u = np.take_along_axis(tangential, best[..., None, None].repeat(3, -1), axis=2)[:, :, 0]
-    best_length = np.take_along_axis(length, best[..., None], axis=2)[..., 0]
-    scale = np.maximum(np.linalg.norm(offset, axis=-1).max(axis=(1, 2)), 1e-12)[:, None]
+    along = (offset * normals[:, :, None, :]).sum(-1, keepdim=True)
+    tangential = offset - along * normals[:, :, None, :]
+    length = tangential.norm(dim=-1).masked_fill(~mask[:, None, :], -1.0)
+    best_length, best = length.max(dim=2)  # (B, C)
+    u = torch.gather(tangential, 2, best[..., None, None].expand(*best.shape, 1, 3))[:, :, 0]
+    scale = offset.detach().norm(dim=-1).flatten(1).max(1).values.clamp_min(1e-12)[:, None]
     degenerate = best_length <= 1e-9 * scale
-    if degenerate.any():
-        axis_index = np.argmin(np.abs(normals), axis=-1)
-        axis = np.eye(3)[axis_index]
-        fallback = axis - np.einsum("bcd,bcd->bc", axis, normals)[..., None] * normals
-        u = np.where(degenerate[..., None], fallback, u)
-    u = u / np.linalg.norm(u, axis=-1, keepdims=True)
-    v = np.cross(normals, u)
+    if bool(degenerate.any()):
+        axis = torch.eye(3, dtype=points.dtype, device=points.device)[
+            normals.detach().abs().argmin(-1)
+        ]
+        fallback = axis - (axis * normals).sum(-1, keepdim=True) * normals
+        u = torch.where(degenerate[..., None], fallback, u)
+    u = u / u.norm(dim=-1, keepdim=True)
+    v = torch.cross(normals, u, dim=-1)
     return u, v
 
 
 def friction_cone_edges(
-    points: np.ndarray,
-    normals: np.ndarray,
-    mask: np.ndarray,
+    points,
+    normals,
+    mask=None,
     friction: float = DEFAULT_FRICTION,
     num_edges: int = DEFAULT_NUM_EDGES,
-) -> np.ndarray:
+):
     """Edge forces of the linearised cones, each with unit normal component: (B, C, E, 3).
 
-    normals (B, C, 3) are the object's outward normals, so every edge pushes along -n.
+    points, normals (B, C, 3) (normals: the object's outward unit normals, so every edge
+    pushes along -n); mask (B, C) bool or None.
     """
+    numpy_in = not isinstance(points, torch.Tensor)
+    points = _as_tensor(points)
+    normals = _as_tensor(normals, points)
+    mask = _contact_mask(mask, points)
     u, v = tangent_frames(points, normals, mask)
-    angle = 2.0 * np.pi * np.arange(num_edges) / num_edges
-    tangential = np.cos(angle)[:, None] * u[:, :, None, :] + np.sin(angle)[:, None] * v[:, :, None, :]
-    return -normals[:, :, None, :] + friction * tangential
+    angle = (
+        2.0
+        * torch.pi
+        * torch.arange(num_edges, dtype=points.dtype, device=points.device)
+        / num_edges
+    )
+    tangential = (
+        torch.cos(angle)[:, None] * u[:, :, None, :] + torch.sin(angle)[:, None] * v[:, :, None, :]
+    )
+    edges = -normals[:, :, None, :] + friction * tangential
+    return edges.numpy() if numpy_in else edges
 
 
 def primitive_wrenches(
@@ -111,45 +147,50 @@ def primitive_wrenches(
     friction: float = DEFAULT_FRICTION,
     num_edges: int = DEFAULT_NUM_EDGES,
     torque_origin=None,
-) -> tuple[np.ndarray, np.ndarray]:
+):
     """Primitive wrenches of a batch of grasps and which of them are real.
 
     Args:
         points: (B, C, 3) contact points (m).
-        normals: (B, C, 3) outward unit object normals at the contacts.
+        normals: (B, C, 3) outward object normals at the contacts (normalised here).
         mask: (B, C) bool, True for real contacts; None means all are real.
         friction: Coulomb friction coefficient mu (dimensionless).
         num_edges: edges E of each linearised friction cone.
         torque_origin: (B, 3) point (m) torques are taken about; None = centroid of the contacts.
 
     Returns:
-        wrenches: (B, C*E, 6) float64, [force; torque / L] of every cone edge, L the
-            characteristic length (mean distance of the contacts from their centroid).
+        wrenches: (B, C*E, 6), [force; torque / L] of every cone edge, L the characteristic
+            length (mean distance of the contacts from their centroid). Rows of padding
+            contacts are zero. numpy float64 for numpy input, else a tensor like `points`.
         valid: (B, C*E) bool, the wrenches of real contacts.
     """
-    points = _as_numpy(points)
-    normals = _as_numpy(normals)
-    normals = normals / np.maximum(np.linalg.norm(normals, axis=-1, keepdims=True), 1e-300)
+    numpy_in = not isinstance(points, torch.Tensor)
+    points = _as_tensor(points)
+    normals = _as_tensor(normals, points)
+    normals = normals / normals.norm(dim=-1, keepdim=True).clamp_min(1e-300)
+    mask = _contact_mask(mask, points)
     batch, count = points.shape[:2]
-    mask = np.ones((batch, count), dtype=bool) if mask is None else _as_numpy(mask).astype(bool)
-    origin = contact_centroid(points, mask) if torque_origin is None else _as_numpy(torque_origin)
+    origin = (
+        contact_centroid(points, mask)
+        if torque_origin is None
+        else _as_tensor(torque_origin, points)
+    )
     length = characteristic_length(points, mask)
-    length = np.where(length > 0, length, 1.0)
+    length = torch.where(length > 0, length, torch.ones_like(length))
     forces = friction_cone_edges(points, normals, mask, friction, num_edges)  # (B, C, E, 3)
-    arm = (points - origin[:, None])[:, :, None, :]
-    torques = np.cross(arm, forces) / length[:, None, None, None]
-    wrenches = np.concatenate([forces, torques], axis=-1).reshape(batch, count * num_edges, 6)
-    valid = np.repeat(mask, num_edges, axis=1)
+    arm = (points - origin[:, None])[:, :, None, :].expand_as(forces)
+    torques = torch.cross(arm, forces, dim=-1) / length[:, None, None, None]
+    wrenches = torch.cat([forces, torques], dim=-1) * mask[:, :, None, None]
+    wrenches = wrenches.reshape(batch, count * num_edges, 6)
+    valid = mask.repeat_interleave(num_edges, dim=1)
+    if numpy_in:
+        return wrenches.numpy(), valid.numpy()
     return wrenches, valid
 
 
 def grasp_contacts(
-    points,
-    normals,
-    distance,
-    link_index,
-    threshold: float = DEFAULT_CONTACT_DISTANCE,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    points, normals, distance, link_index, threshold: float = DEFAULT_CONTACT_DISTANCE
+):
     """The contacts Q_FC uses: one per touching link, the mean of its candidates near the surface.
 
     Args:
@@ -160,8 +201,8 @@ def grasp_contacts(
         threshold: a candidate takes part when |distance| <= threshold (m); DESIGN.md: 5 mm.
 
     Returns:
-        points (B, L, 3), normals (B, L, 3) (unit) and mask (B, L), L = number of distinct links;
-        mask is False for links with no candidate within the threshold.
+        points (B, L, 3), unit normals (B, L, 3) and mask (B, L) as numpy arrays, L = number of
+        distinct links; mask is False for links with no candidate within the threshold.
     """
     points = _as_numpy(points)
     normals = _as_numpy(normals)
@@ -171,8 +212,7 @@ def grasp_contacts(
     member = np.eye(len(links))[inverse]  # (C, L)
     weight = near[:, :, None] * member[None]  # (B, C, L)
     count = weight.sum(1)  # (B, L)
-    safe = np.maximum(count, 1.0)[..., None]
-    link_points = np.einsum("bcl,bcd->bld", weight, points) / safe
+    link_points = np.einsum("bcl,bcd->bld", weight, points) / np.maximum(count, 1.0)[..., None]
     link_normals = np.einsum("bcl,bcd->bld", weight, normals)
     norm = np.linalg.norm(link_normals, axis=-1, keepdims=True)
     mask = (count > 0) & (norm[..., 0] > 1e-9)

@@ -1,7 +1,7 @@
 """Exact signed distance to a triangle mesh, through NVIDIA Warp's CPU mesh queries.
 
 This is the reference that the fast grid SDF (`sdx.objects.sdf`) is built from and checked against.
-Warp runs its kernels on one CPU thread; measured here it answers about 0.3-0.5 M queries/s on a
+Warp runs its kernels on one CPU thread; measured here it answers about 0.3-0.6 M queries/s on a
 16k-triangle YCB scan, some 60x faster than trimesh's closest-point query, but well under the
 2 M queries/s an optimizer needs, which is why queries go through the grid.
 
@@ -81,9 +81,10 @@ def _build_kernels(wp: Any) -> dict[str, Any]:
     ):
         tid = wp.tid()
         p = points[tid]
-        # The winding number gives the right sign near badly shaped triangles of scans, where
-        # the pseudo-normal test of `mesh_query_point_sign_normal` can flip.
-        hit = wp.mesh_query_point_sign_winding_number(mesh_id, p, max_distance, 2.0, 0.5)
+        # Angle-weighted pseudo-normals give the exact sign on a watertight, consistently
+        # wound mesh (what `sdx.objects.repair` delivers); measured here it is 6x faster than
+        # the winding-number sign near the surface, where most grid nodes are.
+        hit = wp.mesh_query_point_sign_normal(mesh_id, p, max_distance, 1.0e-6)
         if hit.result:
             closest = wp.mesh_eval_position(mesh_id, hit.face, hit.u, hit.v)
             offset = p - closest
@@ -100,22 +101,56 @@ def _build_kernels(wp: Any) -> dict[str, Any]:
             out_gradient[tid] = wp.vec3(0.0, 0.0, 1.0)
             out_closest[tid] = p
 
-    return {"signed_distance_gradient": signed_distance_gradient}
+    @wp.kernel
+    def winding_number_sign(
+        mesh_id: wp.uint64,
+        points: wp.array(dtype=wp.vec3),
+        max_distance: float,
+        out_sign: wp.array(dtype=float),
+    ):
+        tid = wp.tid()
+        hit = wp.mesh_query_point_sign_winding_number(mesh_id, points[tid], max_distance, 2.0, 0.5)
+        out_sign[tid] = 1.0
+        if hit.result:
+            out_sign[tid] = hit.sign
+
+    return {
+        "signed_distance_gradient": signed_distance_gradient,
+        "winding_number_sign": winding_number_sign,
+    }
 
 
 class ExactMeshDistance:
     """Exact signed distance (positive outside) and closest surface point for one mesh.
 
-    The mesh should be watertight with outward normals (`sdx.objects.repair` makes it so); the
-    sign comes from the generalized winding number, so small defects do not flip it.
+    The mesh must be watertight with outward normals (`sdx.objects.repair` makes it so). `query`
+    takes the sign from the angle-weighted pseudo-normal at the closest point, which is fast but
+    flips on about 1 point in 30 000 on YCB scans (near-degenerate or self-touching triangles);
+    `winding_sign` is the robust definition of inside (generalized winding number > 1/2), six
+    times slower near the surface. The grid builder uses the first and checks it with the second.
     """
 
-    def __init__(self, mesh: trimesh.Trimesh):
+    def __init__(self, mesh: trimesh.Trimesh, max_edge: float = 0.004):
+        """Args:
+        mesh: watertight, outward-wound, metres.
+        max_edge: longest triangle edge (m) of the copy that Warp searches.
+        """
         wp, kernels = _warp()
         self._wp = wp
         self._kernel = kernels["signed_distance_gradient"]
-        vertices = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
-        faces = np.ascontiguousarray(mesh.faces, dtype=np.int32).ravel()
+        self._sign_kernel = kernels["winding_number_sign"]
+        # Warp leaves near-degenerate triangles out of its closest-point search, and long
+        # slivers (a 65 cm flute's side is 1 mm x 65 cm triangles) count as such, which gave
+        # distances off by a quarter millimetre. Splitting long edges keeps the same surface
+        # with well-shaped triangles.
+        vertices, faces = trimesh.remesh.subdivide_to_size(
+            np.asarray(mesh.vertices, dtype=np.float64),
+            np.asarray(mesh.faces, dtype=np.int64),
+            max_edge=max_edge,
+            max_iter=20,
+        )
+        vertices = np.ascontiguousarray(vertices, dtype=np.float32)
+        faces = np.ascontiguousarray(faces, dtype=np.int32).ravel()
         self._mesh = wp.Mesh(
             points=wp.array(vertices, dtype=wp.vec3, device="cpu"),
             indices=wp.array(faces, dtype=wp.int32, device="cpu"),
@@ -160,3 +195,39 @@ class ExactMeshDistance:
             gradient.numpy().astype(np.float64),
             closest.numpy().astype(np.float64),
         )
+
+    def winding_sign(self, points: np.ndarray) -> np.ndarray:
+        """Inside/outside from the generalized winding number.
+
+        Args:
+            points: (N, 3) metres.
+        Returns:
+            (N,) float64, -1 inside and +1 outside.
+        """
+        wp = self._wp
+        points = np.ascontiguousarray(np.asarray(points, dtype=np.float32).reshape(-1, 3))
+        if len(points) == 0:
+            return np.zeros(0)
+        sign = wp.zeros(len(points), dtype=float, device="cpu")
+        wp.launch(
+            self._sign_kernel,
+            dim=len(points),
+            inputs=[
+                self._mesh.id,
+                wp.array(points, dtype=wp.vec3, device="cpu"),
+                self._max_distance,
+            ],
+            outputs=[sign],
+            device="cpu",
+        )
+        wp.synchronize_device("cpu")
+        return sign.numpy().astype(np.float64)
+
+    def query_robust(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """`query` with the sign (and the gradient's direction) from the winding number."""
+        distance, gradient, closest = self.query(points)
+        flip = np.sign(distance) * self.winding_sign(points) < 0
+        distance[flip] *= -1.0
+        # Within a micrometre the gradient is the face normal, which does not depend on the sign.
+        gradient[flip & (np.abs(distance) > 1e-6)] *= -1.0
+        return distance, gradient, closest

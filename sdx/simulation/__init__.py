@@ -1,8 +1,8 @@
 """Simulated execution of grasps: the Simulator protocol, phases, verdicts and shared data types.
 
-    >>> from sdx.simulation import GraspKeyframes, SimHand, SimObject, load_simulator
-    >>> sim = load_simulator("sapien")
-    >>> results = sim.run("lift", SimHand.from_hand(hand), SimObject.from_mesh("box", mesh), keyframes)
+>>> from sdx.simulation import GraspKeyframes, SimHand, SimObject, load_simulator
+>>> sim = load_simulator("sapien")
+>>> results = sim.run("lift", SimHand.from_hand(hand), SimObject.from_mesh("box", mesh), keyframes)
 """
 
 from __future__ import annotations

@@ -43,8 +43,13 @@ class PhaseSchedule:
     """tau_z (m): lifted when max over t >= t_lift of z_t - z_0 exceeds it (UltraDexGrasp)."""
 
     def durations(self) -> dict[str, float]:
-        return {"approach": self.approach_s, "close": self.close_s, "squeeze": self.squeeze_s,
-                "lift": self.lift_s, "hold": self.hold_s}
+        return {
+            "approach": self.approach_s,
+            "close": self.close_s,
+            "squeeze": self.squeeze_s,
+            "lift": self.lift_s,
+            "hold": self.hold_s,
+        }
 
     def steps(self, phase: str) -> int:
         """Control steps in `phase` (at least 1)."""
@@ -120,8 +125,13 @@ def lift_plan(
     }
     if arm_path is not None:
         k = keyframe_waypoint
-        arm_segments = {"approach": (k[0], k[1]), "close": (k[1], k[1]), "squeeze": (k[1], k[2]),
-                        "lift": (k[2], k[3]), "hold": (k[3], k[3])}
+        arm_segments = {
+            "approach": (k[0], k[1]),
+            "close": (k[1], k[1]),
+            "squeeze": (k[1], k[2]),
+            "lift": (k[2], k[3]),
+            "hold": (k[3], k[3]),
+        }
     phase, wrist, joint_targets, arm_targets = [], [], [], []
     lift_start = 0
     for index, name in enumerate(PHASES):

@@ -75,8 +75,10 @@ def load_simulator(name: str, **options: Any) -> Simulator:
         )
     simulator = spec.build(**options)
     if not isinstance(simulator, Simulator):
-        raise PluginError(f"simulator plugin {name!r} from {record.distribution} built a {type(simulator).__name__}, "
-                          "which does not implement sdx.simulation.Simulator (name, protocols, run, settings).")
+        raise PluginError(
+            f"simulator plugin {name!r} from {record.distribution} built a {type(simulator).__name__}, "
+            "which does not implement sdx.simulation.Simulator (name, protocols, run, settings)."
+        )
     simulator.provenance = record.provenance
     return simulator
 

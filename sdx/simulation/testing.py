@@ -118,8 +118,12 @@ def check_simulator(simulator, directory: str | Path) -> None:
     lifted, dropped, bad = results
     assert lifted.success, f"closed grasp did not lift the box: {lifted.reason}"
     assert lifted.measurements["max_rise_m"] > 0.1
-    assert not dropped.success and dropped.measurements["max_rise_m"] < 0.05, "open hand lifted the box"
-    assert not bad.success and not bad.simulated and "NaN" in bad.reason, "NaN candidate not rejected with a reason"
+    assert not dropped.success and dropped.measurements["max_rise_m"] < 0.05, (
+        "open hand lifted the box"
+    )
+    assert not bad.success and not bad.simulated and "NaN" in bad.reason, (
+        "NaN candidate not rejected with a reason"
+    )
     trajectory = lifted.trajectory
     assert trajectory is not None and trajectory.object_pose.shape[1] == 7
     assert trajectory.contacts.any(), "the closed grasp recorded no hand-object contact"

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from sdx.errors import ConfigError, UserError
+from sdx.simulation.collision import excluded_link_pairs
 
 MASS_CAP = 0.1
 """Object mass cap (kg): mass = min(0.1 kg, rho V), DESIGN.md section 4."""
@@ -48,6 +49,9 @@ class SimHand:
     """Coulomb friction of the hand's surfaces (hand.yaml hint)."""
     mount: np.ndarray | None = None
     """(4, 4) palm pose in the arm's tool0 (flange) frame, or None for sdx's default mount."""
+    excluded_link_pairs: tuple[tuple[str, str], ...] = ()
+    """Pairs of the hand's links that must not collide with each other (`sdx.simulation.collision`):
+    the same rigid body, or links joined through links without geometry. Simulators filter them."""
 
     @property
     def dof(self) -> int:
@@ -70,6 +74,9 @@ class SimHand:
             fingers_axis=np.asarray(config.fingers_axis, dtype=float),
             friction=float(config.friction),
             mount=None if config.mount is None else np.asarray(config.mount, dtype=float),
+            excluded_link_pairs=excluded_link_pairs(hand)
+            if hasattr(hand, "_allowed_link_pairs")
+            else (),
         )
 
 
@@ -116,7 +123,9 @@ class SimObject:
         """From a trimesh mesh and its convex parts (trimesh meshes; None: the mesh's convex hull)."""
         vertices = np.asarray(mesh.vertices, dtype=float)
         if vertices.size == 0 or not np.all(np.isfinite(vertices)):
-            raise UserError(f"object {name!r}: the mesh has no vertices or non-finite ones; re-export the mesh.")
+            raise UserError(
+                f"object {name!r}: the mesh has no vertices or non-finite ones; re-export the mesh."
+            )
         if convex_parts is None:
             convex_parts = [mesh.convex_hull]
         parts = tuple(np.asarray(part.vertices, dtype=float) for part in convex_parts)
@@ -205,7 +214,9 @@ class GraspKeyframes:
         reasons = []
         for b in range(len(self)):
             if self.joints.shape[2] != hand.dof:
-                reasons.append(f"candidate has {self.joints.shape[2]} joints but hand {hand.name!r} has {hand.dof}")
+                reasons.append(
+                    f"candidate has {self.joints.shape[2]} joints but hand {hand.name!r} has {hand.dof}"
+                )
             elif not np.all(np.isfinite(self.joints[b])):
                 reasons.append("candidate has non-finite joint values (NaN or inf)")
             elif not np.all(np.isfinite(self.wrist[b])):

@@ -16,7 +16,14 @@ from scipy.spatial.transform import Rotation
 from sdx.errors import ConfigError
 from sdx.simulation.types import SimHand
 
-VIRTUAL_JOINTS = ("sdx_virtual_x", "sdx_virtual_y", "sdx_virtual_z", "sdx_virtual_rx", "sdx_virtual_ry", "sdx_virtual_rz")
+VIRTUAL_JOINTS = (
+    "sdx_virtual_x",
+    "sdx_virtual_y",
+    "sdx_virtual_z",
+    "sdx_virtual_rx",
+    "sdx_virtual_ry",
+    "sdx_virtual_rz",
+)
 """The floating hand's six joints: translation along, then rotation about, the root frame's x, y, z."""
 VIRTUAL_ROOT = "sdx_floating_root"
 """Root link of a floating hand; its pose is the candidate's grasp palm pose."""
@@ -51,7 +58,9 @@ def hand_tree(hand: SimHand) -> ElementTree.Element:
         for mesh in link.iter("mesh"):
             filename = mesh.get("filename", "")
             if filename.startswith("package://"):
-                raise ConfigError(f"{hand.urdf_path}: mesh {filename!r} uses package://; use a path relative to the URDF")
+                raise ConfigError(
+                    f"{hand.urdf_path}: mesh {filename!r} uses package://; use a path relative to the URDF"
+                )
             mesh.set("filename", str((hand.urdf_path.parent / filename).resolve()))
     return root
 
@@ -72,7 +81,9 @@ def palm_in_root(tree: ElementTree.Element, palm_link: str) -> np.ndarray:
     while link in by_child:
         joint = by_child[link]
         if joint.get("type") != "fixed":
-            raise ConfigError(f"palm link {palm_link!r} must be the root or fixed to it; joint {joint.get('name')!r} moves")
+            raise ConfigError(
+                f"palm link {palm_link!r} must be the root or fixed to it; joint {joint.get('name')!r} moves"
+            )
         pose = _pose_from_origin(joint.find("origin")) @ pose
         link = joint.find("parent").get("link")
     return pose
@@ -83,12 +94,20 @@ def _link(name: str, mass: float = 0.0, inertia: float = 0.0) -> ElementTree.Ele
     if mass > 0:
         inertial = ElementTree.SubElement(link, "inertial")
         ElementTree.SubElement(inertial, "mass", {"value": f"{mass}"})
-        ElementTree.SubElement(inertial, "inertia", {k: (f"{inertia}" if k in ("ixx", "iyy", "izz") else "0")
-                                                     for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")})
+        ElementTree.SubElement(
+            inertial,
+            "inertia",
+            {
+                k: (f"{inertia}" if k in ("ixx", "iyy", "izz") else "0")
+                for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
+            },
+        )
     return link
 
 
-def _joint(name: str, kind: str, parent: str, child: str, pose: np.ndarray, axis=None, limit=None) -> ElementTree.Element:
+def _joint(
+    name: str, kind: str, parent: str, child: str, pose: np.ndarray, axis=None, limit=None
+) -> ElementTree.Element:
     joint = ElementTree.Element("joint", {"name": name, "type": kind})
     ElementTree.SubElement(joint, "parent", {"link": parent})
     ElementTree.SubElement(joint, "child", {"link": child})
@@ -96,8 +115,16 @@ def _joint(name: str, kind: str, parent: str, child: str, pose: np.ndarray, axis
     if axis is not None:
         ElementTree.SubElement(joint, "axis", {"xyz": " ".join(str(v) for v in axis)})
     if limit is not None:
-        ElementTree.SubElement(joint, "limit", {"lower": str(limit[0]), "upper": str(limit[1]),
-                                                "effort": str(limit[2]), "velocity": str(limit[3])})
+        ElementTree.SubElement(
+            joint,
+            "limit",
+            {
+                "lower": str(limit[0]),
+                "upper": str(limit[1]),
+                "effort": str(limit[2]),
+                "velocity": str(limit[3]),
+            },
+        )
     return joint
 
 
@@ -121,13 +148,23 @@ def floating_hand_urdf(hand: SimHand, reach: float = 1.0) -> str:
         limit = (-reach, reach, 1000, 10) if index < 3 else (-np.pi, np.pi, 1000, 10)
         robot.append(_joint(name, kind, parent, child, np.eye(4), axes[index % 3], limit))
         parent = child
-    robot.append(_joint("sdx_virtual_to_hand", "fixed", parent, hand_root, np.linalg.inv(palm_in_root(tree, hand.palm_link))))
+    robot.append(
+        _joint(
+            "sdx_virtual_to_hand",
+            "fixed",
+            parent,
+            hand_root,
+            np.linalg.inv(palm_in_root(tree, hand.palm_link)),
+        )
+    )
     for element in tree:
         robot.append(element)
     return ElementTree.tostring(robot, encoding="unicode")
 
 
-def arm_hand_urdf(hand: SimHand, arm_urdf: Path, tool_from_palm: np.ndarray, tool_link: str = "ur5e_tool0") -> str:
+def arm_hand_urdf(
+    hand: SimHand, arm_urdf: Path, tool_from_palm: np.ndarray, tool_link: str = "ur5e_tool0"
+) -> str:
     """The arm URDF with the hand fixed to `tool_link` so that the palm sits at `tool_from_palm`."""
     arm = ElementTree.parse(arm_urdf).getroot()
     tree = hand_tree(hand)
@@ -150,5 +187,7 @@ def arm_hand_urdf(hand: SimHand, arm_urdf: Path, tool_from_palm: np.ndarray, too
 def virtual_joint_values(root_pose: np.ndarray, palm_poses: np.ndarray) -> np.ndarray:
     """Virtual joint values (S, 6) that put the palm at palm_poses (S, 4, 4), root at root_pose (4, 4)."""
     local = np.linalg.inv(root_pose)[None] @ palm_poses
-    angles = Rotation.from_matrix(local[:, :3, :3]).as_euler("XYZ")  # intrinsic: rx, then ry, then rz
+    angles = Rotation.from_matrix(local[:, :3, :3]).as_euler(
+        "XYZ"
+    )  # intrinsic: rx, then ry, then rz
     return np.concatenate([local[:, :3, 3], angles], 1)

@@ -21,6 +21,7 @@ from scipy.spatial import ConvexHull
 
 from sdx.arm.model import UR5E_URDF
 from sdx.arm.scene import TableScene
+from sdx.simulation.collision import exclusion_bits
 from sdx.simulation.phases import PHASES, PhaseSchedule, lift_plan
 from sdx.simulation.protocol import check_protocol
 from sdx.simulation.types import ArmPlan, GraspKeyframes, SimHand, SimObject, SimResult, Trajectory
@@ -130,6 +131,9 @@ class _Scene:
         parts_volume = sum(_hull_volume(p) for p in obj.convex_parts) or obj.volume
         density = obj.mass / max(parts_volume, 1e-9)
 
+        # The hand's own link pairs that must not collide (its primitives overlap where links meet),
+        # as SAPIEN group-2 bits from 1 up; bit 0 is the arm-and-palm block's (below).
+        exclusion = exclusion_bits(hand.excluded_link_pairs, first_bit=1)
         self.slots: list[_Slot] = []
         if count > 32:
             raise ValueError("at most 32 slots per scene (one SAPIEN collision-group bit each)")
@@ -145,6 +149,12 @@ class _Scene:
                 for shape in link.get_collision_shapes():
                     shape.set_physical_material(hand_material)
                     shape.set_contact_offset(sim.contact_offset)
+            for link in articulation.get_links():
+                bits = exclusion.get(link.get_name(), 0)
+                for shape in link.get_collision_shapes() if bits else ():
+                    groups = shape.get_collision_groups()
+                    groups[2] |= bits
+                    shape.set_collision_groups(groups)
             if arm is not None:
                 # The arm's own links and the hand's palm are bolted together; collisions among them
                 # (e.g. the palm box inside the wrist_3 housing) are a modelling artefact, and arm

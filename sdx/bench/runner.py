@@ -1,0 +1,256 @@
+"""`sdx bench`: plan the work units the requested tables need, run them resumably, build the tables.
+
+A work unit is one (hand, method, object): synthesize the candidates, then every stage a table
+needs — metrics (always), human-likeness, the DexGraspBench disturbance test (MuJoCo), the
+admission gate (UR5e IK + SAPIEN lift), the MultiDex disturbance test — and write the result
+once, atomically. Units run in `workers` processes (one torch thread each); each draws from
+its own derived seed, so the tables do not depend on the number of workers or on interruptions.
+
+    RUNDIR/bench.json          the resolved bench config (a mismatched --resume is refused)
+    RUNDIR/<hand>/             one run store per hand (config, provenance, environment, results)
+    RUNDIR/tables/             <table>.md/.csv/.json/.tex
+    RUNDIR/plots/              funnel.png, per_class.png, grasps_<method>.png
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any, TextIO
+
+from sdx import __version__
+from sdx.bench.tables import TableSpec, build_table, builtin_tables
+from sdx.errors import UserError
+
+STAGES = ("metrics", "human_likeness", "bench", "admit", "multidex")
+TABLE_STAGES = {"main": ("metrics", "bench", "admit"), "ablation": ("metrics", "human_likeness"),
+                "funnel": ("metrics", "admit"), "shadow-seed": ("metrics", "admit"), "multidex": ("metrics", "multidex")}
+
+
+@dataclass(frozen=True)
+class Scale:
+    objects: str
+    """Object set."""
+    limit: int | None
+    """First N objects of the set (None: all)."""
+    candidates: int
+    """Candidates per object."""
+    refiner_overrides: dict[str, dict[str, Any]] = field(default_factory=dict)
+    """Per refiner name, parameters that replace the method's (iteration budgets)."""
+
+
+SCALES = {
+    # Sized to finish every table within ~15 minutes on two cores (see README for the measured time).
+    "quick": Scale(objects="sdx-25", limit=8, candidates=8,
+                   refiner_overrides={"ground": {"steps": 200}, "anneal": {"steps": 300},
+                                      "bilevel": {"steps": 100}}),
+    "paper": Scale(objects="sdx-312", limit=None, candidates=240),
+}
+
+
+@dataclass(frozen=True)
+class Unit:
+    hand: str
+    method: str
+    """Row name: a generator plugin or a table's variant of one."""
+    object_id: str
+    stages: tuple[str, ...]
+
+
+@dataclass
+class BenchConfig:
+    hand: str
+    tables: tuple[str, ...]
+    scale: str
+    objects: str
+    limit: int | None
+    candidates: int
+    methods: tuple[str, ...] | None
+    sim: str
+    bench_sim: str
+    seed: int
+    workers: int
+
+    def resolved(self) -> dict[str, Any]:
+        return {"sdx": __version__, **asdict(self), "scale_params": asdict(SCALES[self.scale])}
+
+
+def method_specs(table: TableSpec, names: list[str]) -> tuple[dict[str, Any], dict[str, str]]:
+    """GeneratorSpecs for a table's rows (variants applied), and why the others are missing."""
+    from sdx.registry import find_plugins, load_record
+
+    installed = find_plugins("sdx.generators")
+    specs, missing = {}, {}
+    for name in names:
+        base = table.variants.get(name, {}).get("base", name)
+        if base not in installed:
+            missing[name] = "not implemented"
+            continue
+        spec = load_record(installed[base][0])
+        changes = {k: v for k, v in table.variants.get(name, {}).items() if k != "base"}
+        specs[name] = replace(spec, name=name, **changes) if changes or base != name else spec
+    return specs, missing
+
+
+def plan(config: BenchConfig) -> tuple[list[Unit], dict[str, dict[str, Any]], dict[str, dict[str, str]]]:
+    """The units the requested tables need, the specs of every row and the rows that cannot run."""
+    from sdx.objects import load_object_set
+
+    tables = builtin_tables()
+    objects = [e.id for e in load_object_set(config.objects)][: config.limit]
+    stages: dict[tuple[str, str], set[str]] = {}
+    specs: dict[str, dict[str, Any]] = {}
+    missing: dict[str, dict[str, str]] = {}
+    for name in config.tables:
+        table = tables[name]
+        rows = list(table.rows)
+        if config.methods and table.kind != "per_hand":
+            rows = [r for r in rows if r in config.methods]
+        hands = list(table.rows) if table.kind == "per_hand" else [table.hand or config.hand]
+        methods = [table.method] if table.kind == "per_hand" else rows
+        found, lacking = method_specs(table, methods)
+        specs[name], missing[name] = found, lacking
+        for hand in hands:
+            for method in found:
+                stages.setdefault((hand, method), set()).update(TABLE_STAGES[name])
+    units = [Unit(hand, method, object_id, tuple(s for s in STAGES if s in needed))
+             for (hand, method), needed in stages.items() for object_id in objects]
+    return units, specs, missing
+
+
+# ------------------------------------------------------------------------------------ work
+
+
+def _spec_for_scale(spec, scale: Scale):
+    override = scale.refiner_overrides.get(spec.refiner)
+    if not override:
+        return spec
+    params = {**spec.params, "refiner": {**spec.params.get("refiner", {}), **override}}
+    return replace(spec, params=params)
+
+
+def run_unit(unit: Unit, spec, config: BenchConfig, store_root: str) -> tuple[Unit, float]:
+    """Do every stage of one unit and write its result; returns the unit and its wall time (s)."""
+    import torch
+
+    from sdx.bench import stages
+    from sdx.generation import synthesize
+    from sdx.hands import load_hand
+    from sdx.objects import find_object
+    from sdx.store import RunStore
+
+    torch.set_num_threads(1)
+    start = time.perf_counter()
+    hand = load_hand(unit.hand)
+    obj = find_object(config.objects, unit.object_id).load()
+    scale = SCALES[config.scale]
+    batch = synthesize(hand, obj, _spec_for_scale(spec, scale), config.candidates, config.seed)
+    for stage in unit.stages:
+        getattr(stages, stage)(hand, obj, batch, config)
+    batch.meta["time_total_s"] = time.perf_counter() - start
+    RunStore(Path(store_root)).write_result(batch)
+    return unit, batch.meta["time_total_s"]
+
+
+def run_bench(config: BenchConfig, out: Path, resume: bool = False, progress: TextIO | None = None) -> list:
+    """Run (or resume) the bench into `out` and return the built tables."""
+    from tqdm import tqdm
+
+    from sdx.bench.plots import write_plots
+    from sdx.hands import resolve_hand
+    from sdx.registry import find_record
+    from sdx.store import RunStore, write_json_atomic
+
+    out = Path(out)
+    bench_json = out / "bench.json"
+    resolved = json.loads(json.dumps(config.resolved(), default=str))
+    resolved.pop("workers")  # the number of workers does not change the results
+    if bench_json.exists():
+        existing = json.loads(bench_json.read_text())
+        if not resume:
+            raise UserError(f"{out} already holds a bench run; pass --resume to continue it or choose another --out.")
+        if existing != resolved:
+            key = next(k for k in sorted(set(existing) | set(resolved)) if existing.get(k) != resolved.get(k))
+            raise UserError(f"{out} was written with a different bench config (`{key}`: {existing.get(key)!r} there, "
+                            f"{resolved.get(key)!r} now); resume with the same options or choose another --out.")
+    elif out.exists() and any(out.iterdir()):
+        raise UserError(f"{out} exists and is not an sdx bench folder; choose another --out.")
+    units, specs, missing = plan(config)
+    write_json_atomic(bench_json, resolved)
+
+    stores: dict[str, RunStore] = {}
+    for hand in sorted({u.hand for u in units}):
+        _, hand_provenance = resolve_hand(hand)
+        methods = sorted({u.method for u in units if u.hand == hand})
+        provenance = {"hand": hand_provenance, "methods": {}}
+        for m in methods:
+            base = next(t.variants.get(m, {}).get("base", m) for t in builtin_tables().values())
+            provenance["methods"][m] = find_record("sdx.generators", base).provenance
+        stores[hand] = RunStore.open(out / hand, {"bench": resolved, "hand": hand, "methods": methods},
+                                     provenance, resume=True)
+    spec_of = {m: s for table_specs in specs.values() for m, s in table_specs.items()}
+    todo = [u for u in units if not stores[u.hand].has_result(u.method, u.object_id)]
+    bar = tqdm(total=len(units), initial=len(units) - len(todo), desc="bench", unit="unit", file=progress,
+               disable=progress is None, dynamic_ncols=True)
+    try:
+        if config.workers <= 1:
+            for unit in todo:
+                bar.set_postfix_str(f"{unit.hand}/{unit.method}/{unit.object_id}: {', '.join(unit.stages)}")
+                run_unit(unit, spec_of[unit.method], config, str(stores[unit.hand].root))
+                bar.update()
+        else:
+            with ProcessPoolExecutor(max_workers=config.workers, mp_context=_spawn()) as pool:
+                futures = [pool.submit(run_unit, u, spec_of[u.method], config, str(stores[u.hand].root)) for u in todo]
+                for future in as_completed(futures):
+                    unit, _ = future.result()
+                    bar.set_postfix_str(f"done {unit.hand}/{unit.method}/{unit.object_id}")
+                    bar.update()
+    finally:
+        bar.close()
+
+    tables = build_tables(config, stores, specs, missing)
+    for table in tables:
+        table.write(out / "tables")
+    write_plots(stores, out / "plots", config)
+    return tables
+
+
+def _spawn():
+    import multiprocessing
+
+    return multiprocessing.get_context("spawn")
+
+
+def build_tables(config: BenchConfig, stores, specs, missing) -> list:
+    from sdx.metrics.wrenches import DEFAULT_FRICTION
+
+    tables = []
+    all_specs = builtin_tables()
+    for name in config.tables:
+        table = all_specs[name]
+        results: dict[str, list] = {}
+        if table.kind == "per_hand":
+            for hand in table.rows:
+                store = stores.get(hand)
+                if store and table.method in specs[name]:
+                    results[hand] = [store.read_result(table.method, o) for _, o in store.results(table.method)]
+            rows_missing = {h: missing[name].get(table.method, "not run") for h in table.rows if h not in results}
+        else:
+            store = stores.get(table.hand or config.hand)
+            for method in specs[name]:
+                if store is not None:
+                    results[method] = [store.read_result(method, o) for _, o in store.results(method)]
+            rows_missing = missing[name]
+        context = {"hand": table.hand or config.hand, "friction": DEFAULT_FRICTION, "candidates": config.candidates,
+                   "objects": f"{config.limit or 'all'} of {config.objects}", "seed": config.seed,
+                   "bench_sim": config.bench_sim, "lift_sim": config.sim, "method": table.method}
+        tables.append(build_table(table, results, context, specs[name], rows_missing))
+    return tables
+
+
+def default_workers() -> int:
+    return max(1, min(2, os.cpu_count() or 1))

@@ -1,0 +1,85 @@
+"""The stages a bench work unit can run after synthesis; each writes records into the batch.
+
+Every stage is `stage(hand, obj, batch, config) -> None`. Verdict records are bools with a
+`<name>_reason` column beside them ("" on success).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+HUMAN_REFERENCE_SAMPLES = 32
+"""Prior samples a grasp without a human seed is compared against (the best match counts)."""
+
+
+def metrics(hand, obj, batch, config) -> None:
+    from sdx.metrics.evaluate import evaluate_batch
+
+    evaluate_batch(hand, obj, batch)
+
+
+def _human_axes(keypoints: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """Approach and fingers axes (M, 3) of human hands from keypoints (M, 21, 3), MANO order."""
+    fingers = torch.nn.functional.normalize(keypoints[:, 9] - keypoints[:, 0], dim=-1)
+    radial = keypoints[:, 5] - keypoints[:, 17]  # little MCP -> index MCP, toward the thumb
+    # Right hand: fingers × radial points out of the back of the hand; the palm faces the other way.
+    return -torch.nn.functional.normalize(torch.linalg.cross(fingers, radial, dim=-1), dim=-1), fingers
+
+
+def human_likeness(hand, obj, batch, config) -> None:
+    from sdx.metrics.human_likeness import grasp_human_likeness
+
+    if not hand.keypoint_names:
+        batch.set_record("human_likeness", np.full(len(batch), np.nan))
+        return
+    if batch.human_keypoints is not None:
+        reference = batch.human_keypoints
+        batch.meta["human_likeness_reference"] = "the candidate's own human seed"
+    else:
+        from sdx.generation import derive_seed
+        from sdx.human.prior import load_default_prior
+
+        sample = load_default_prior().sample(obj, HUMAN_REFERENCE_SAMPLES,
+                                              derive_seed(config.seed, "human_likeness", obj.id) % 2**31)
+        reference = sample.keypoints
+        batch.meta["human_likeness_reference"] = f"best of {HUMAN_REFERENCE_SAMPLES} prior samples (synthetic prior)"
+    approach, fingers = _human_axes(reference.to(hand.dtype))
+    scores = grasp_human_likeness(hand, batch, reference, approach, fingers)
+    batch.set_record("human_likeness", scores.detach().cpu().numpy())
+
+
+def keyframes_of(batch):
+    from sdx.simulation import GraspKeyframes
+
+    wrist = torch.stack([batch.pregrasp_wrist, batch.grasp_wrist, batch.grasp_wrist], 1)
+    joints = torch.stack([batch.pregrasp_joints, batch.grasp_joints, batch.squeeze_joints], 1)
+    return GraspKeyframes(wrist=wrist.double().numpy(), joints=joints.double().numpy())
+
+
+def _disturbance(hand, obj, batch, simulator: str, protocol: str, record: str) -> None:
+    from sdx.simulation import SimHand, SimObject, load_simulator
+
+    sim = load_simulator(simulator)
+    results = sim.run(protocol, SimHand.from_hand(hand), SimObject.from_grasp_object(obj), keyframes_of(batch))
+    batch.set_record(record, np.array([r.success for r in results], dtype=bool))
+    batch.set_record(f"{record}_reason", np.array([r.reason for r in results], dtype=str))
+    batch.meta[f"{record}_settings"] = sim.settings()
+
+
+def bench(hand, obj, batch, config) -> None:
+    """Floating-hand DexGraspBench disturbance test (MuJoCo by default)."""
+    _disturbance(hand, obj, batch, config.bench_sim, "dexgraspbench", "bench_success")
+
+
+def multidex(hand, obj, batch, config) -> None:
+    """GenDexGrasp / MultiDex 6-axis disturbance test."""
+    _disturbance(hand, obj, batch, config.sim, "multidex", "multidex_success")
+
+
+def admit(hand, obj, batch, config) -> None:
+    """A = A_coll ∧ A_FC ∧ A_IK ∧ A_lift: UR5e IK and a simulated lift."""
+    from sdx.admission import admit_batch
+    from sdx.simulation import load_simulator
+
+    admit_batch(hand, obj, batch, load_simulator(config.sim))

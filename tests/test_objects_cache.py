@@ -1,0 +1,74 @@
+"""The preparation cache: round trip, atomic writes, and rebuilding corrupt entries."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from sdx.objects import load_object_set
+from sdx.objects.cache import cache_root, entry_path, read_entry, write_entry
+
+
+def test_cache_root_follows_sdx_cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("SDX_CACHE", str(tmp_path / "elsewhere"))
+    assert cache_root() == tmp_path / "elsewhere"
+    monkeypatch.delenv("SDX_CACHE")
+    assert cache_root().parts[-2:] == (".cache", "sdx")
+
+
+def test_entry_round_trip_and_no_leftovers(tmp_path):
+    path = tmp_path / "ab" / "entry.sdx"
+    arrays = {"x": np.arange(12.0).reshape(3, 4), "ids": np.array([3, 1, 2], dtype=np.int32)}
+    write_entry(path, arrays, {"seconds": 1.5, "repairs": ["closed 1 holes"]})
+    stored, meta = read_entry(path)
+    assert meta == {"seconds": 1.5, "repairs": ["closed 1 holes"]}
+    assert set(stored) == {"x", "ids"}
+    for name, array in arrays.items():
+        assert np.array_equal(stored[name], array) and stored[name].dtype == array.dtype
+    assert [p.name for p in path.parent.iterdir()] == ["entry.sdx"]
+
+
+@pytest.mark.parametrize("damage", ["truncate", "flip", "header", "empty"])
+def test_damaged_entries_are_not_trusted(tmp_path, damage):
+    path = tmp_path / "entry.sdx"
+    write_entry(path, {"x": np.arange(1000.0)}, {})
+    data = bytearray(path.read_bytes())
+    if damage == "truncate":
+        data = data[: len(data) // 2]
+    elif damage == "flip":
+        data[-100] ^= 0xFF
+    elif damage == "header":
+        data[:10] = b"not json!!"
+    else:
+        data = bytearray()
+    path.write_bytes(bytes(data))
+    assert read_entry(path) is None
+    assert read_entry(tmp_path / "missing.sdx") is None
+
+
+def test_prepared_object_is_cached_and_rebuilt_when_corrupt(tmp_path, monkeypatch):
+    monkeypatch.setenv("SDX_CACHE", str(tmp_path))
+    entry = load_object_set("sdx-312")["gen-block-01"]
+    first = entry.load()
+    files = list((tmp_path / "objects" / "prep").rglob("*.sdx"))
+    assert len(files) == 1
+    points = torch.rand(500, 3, generator=torch.Generator().manual_seed(0)) * 0.1 - 0.05
+
+    cached = entry.load()
+    assert cached.prepare_seconds == first.prepare_seconds  # read back, not rebuilt
+    assert cached.content_hash == first.content_hash
+    assert torch.equal(cached.sdf(points)[0], first.sdf(points)[0])
+    assert torch.equal(cached.surface_points, first.surface_points)
+
+    files[0].write_bytes(files[0].read_bytes()[:-5000])  # a truncated write
+    rebuilt = entry.load()
+    assert read_entry(files[0]) is not None  # the entry was rewritten whole
+    assert rebuilt.content_hash == first.content_hash
+    assert torch.equal(rebuilt.sdf(points)[0], first.sdf(points)[0])
+
+
+def test_entry_paths_are_keyed_by_kind_and_key(tmp_path, monkeypatch):
+    monkeypatch.setenv("SDX_CACHE", str(tmp_path))
+    key = "ab" + "0" * 62
+    assert entry_path("prep", key) == tmp_path / "objects" / "prep" / "ab" / f"{key}.sdx"
