@@ -27,16 +27,26 @@ def add_parser(subparsers) -> None:
         "--resume", action="store_true", help="continue a run folder written with the same options"
     )
     p.add_argument("--limit", type=int, default=None, help="only the first N objects of the set")
+    p.add_argument("--admit", nargs="?", const="sapien", default=None, metavar="SIM",
+                   help="after each object's metrics, run the admission gate (collision, FC, arm IK, simulated "
+                        "lift) with simulator SIM (sapien when SIM is left out); see `sdx admit`")
+    p.add_argument("--threads", type=int, default=1,
+                   help="torch threads (default 1: the batches are small, extra threads mostly add overhead)")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
+    import torch
+
     from sdx.pipeline import SynthJob, run_synth
 
     if args.n <= 0:
         raise UserError(f"--n must be a positive number of candidates, got {args.n}.")
     if args.limit is not None and args.limit <= 0:
         raise UserError(f"--limit must be positive, got {args.limit}.")
+    if args.threads <= 0:
+        raise UserError(f"--threads must be positive, got {args.threads}.")
+    torch.set_num_threads(args.threads)
     job = SynthJob(
         hand=args.hand,
         method=args.method,
@@ -44,6 +54,7 @@ def run(args) -> int:
         n=args.n,
         seed=args.seed,
         limit=args.limit,
+        admit=args.admit,
     )
     summary = run_synth(job, args.out, resume=args.resume, progress=sys.stderr)
     print(summary.table())
