@@ -70,7 +70,7 @@ def per_class_plot(results: dict, config, path: Path) -> Path:
         for b in batches:
             if "admitted" not in b.records:
                 continue
-            cls = find_object(config.objects, b.object_id).cls
+            cls = find_object(b.object_id, config.objects).cls
             classes.setdefault(cls, {}).setdefault(method, []).append(np.asarray(b.records["admitted"], float))
     names = sorted(classes)
     methods = list(results)
@@ -99,7 +99,7 @@ def grasp_plot(hand_name: str, method: str, batch, config, path: Path) -> Path:
 
     plt = _pyplot()
     hand = load_hand(hand_name)
-    obj = find_object(config.objects, batch.object_id).load()
+    obj = find_object(batch.object_id, config.objects).load()
     q1 = np.asarray(batch.records.get("force_closure_q1", np.zeros(len(batch))), float)
     pen = np.asarray(batch.records.get("penetration_mm", np.zeros(len(batch))), float)
     best = int(np.lexsort((pen, -q1))[0])
@@ -111,11 +111,13 @@ def grasp_plot(hand_name: str, method: str, batch, config, path: Path) -> Path:
     faces = mesh.faces[:: max(1, len(mesh.faces) // 1500)]
     for k, (index, title) in enumerate(((best, "best"), (worst, "worst"))):
         ax = fig.add_subplot(1, 2, k + 1, projection="3d")
-        ax.add_collection3d(Poly3DCollection(mesh.vertices[faces], facecolor="#9db4c0", edgecolor="none", alpha=0.6))
+        ax.add_collection3d(Poly3DCollection(mesh.vertices[faces], facecolor="#3d6a9e", edgecolor="#2c4f78",
+                                             linewidths=0.1, alpha=0.95))
         p = points[index]
-        ax.scatter(p[:, 0], p[:, 1], p[:, 2], s=1, c="#c0392b")
-        centre = np.concatenate([p, mesh.vertices]).mean(0)
-        radius = np.abs(np.concatenate([p, mesh.vertices]) - centre).max()
+        ax.scatter(p[:, 0], p[:, 1], p[:, 2], s=0.4, c="#c0392b", alpha=0.35, depthshade=False)
+        # Frame the object with room for the fingers around it.
+        centre = mesh.bounds.mean(0)
+        radius = 0.9 * float(np.max(mesh.extents)) + 0.04
         for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
             setter(c - radius, c + radius)
         ax.set_title(f"{title}: Q1 {q1[index]:.3f}, pen {pen[index]:.1f} mm", fontsize=9)

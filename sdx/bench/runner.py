@@ -146,7 +146,7 @@ def run_unit(unit: Unit, spec, config: BenchConfig, store_root: str) -> tuple[Un
     torch.set_num_threads(1)
     start = time.perf_counter()
     hand = load_hand(unit.hand)
-    obj = find_object(config.objects, unit.object_id).load()
+    obj = find_object(unit.object_id, config.objects).load()
     scale = SCALES[config.scale]
     batch = synthesize(hand, obj, _spec_for_scale(spec, scale), config.candidates, config.seed)
     for stage in unit.stages:

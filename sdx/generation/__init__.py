@@ -43,8 +43,34 @@ def _human_prior(*args, **kwargs) -> Seeds:
     return human_prior_seeds(*args, **kwargs)
 
 
-SEEDERS: dict[str, Callable[..., Seeds]] = {"hull": hull_seeds, "human_prior": _human_prior}
-REFINERS: dict[str, Callable[..., Refined]] = {"ground": _ground, "none": _no_refinement}
+def _anneal(*args, **kwargs) -> Refined:
+    from sdx.generation.anneal import anneal
+
+    return anneal(*args, **kwargs)
+
+
+def _bilevel(*args, **kwargs) -> Refined:
+    from sdx.generation.bilevel import bilevel
+
+    return bilevel(*args, **kwargs)
+
+
+def _template_seeds(*args, **kwargs) -> Seeds:
+    from sdx.generation.template import template_seeds
+
+    return template_seeds(*args, **kwargs)
+
+
+def _template_fit(*args, **kwargs) -> Refined:
+    from sdx.generation.template import template_fit
+
+    return template_fit(*args, **kwargs)
+
+
+SEEDERS: dict[str, Callable[..., Seeds]] = {"hull": hull_seeds, "human_prior": _human_prior,
+                                            "template": _template_seeds}
+REFINERS: dict[str, Callable[..., Refined]] = {"anneal": _anneal, "bilevel": _bilevel, "ground": _ground,
+                                               "none": _no_refinement, "template_fit": _template_fit}
 
 
 def resolve_component(kind: str, name: str, table: dict[str, Callable]) -> Callable:

@@ -38,6 +38,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 import torch
 
+from sdx.errors import UserError
 from sdx.generation import terms
 from sdx.generation.refined import Refined
 from sdx.generation.seeds import Seeds
@@ -106,7 +107,9 @@ def smooth_hinge(x: torch.Tensor, width: float) -> torch.Tensor:
     return torch.where(x < width, x * x / (2 * width), x - width / 2)
 
 
-def object_in_hand(hand, state, object_points: torch.Tensor, smoothing: float = 0.0) -> torch.Tensor:
+def object_in_hand(
+    hand, state, object_points: torch.Tensor, smoothing: float = 0.0
+) -> torch.Tensor:
     """(B,) the same value and gradient as `terms.object_in_hand` (Σ over object samples (M, 3)
     of their depth inside the nearest-surface collision sphere, m), 3–4× faster on CPU; with
     `smoothing` (m) > 0 each depth goes through `smooth_hinge`.
@@ -127,14 +130,25 @@ def object_in_hand(hand, state, object_points: torch.Tensor, smoothing: float = 
         batch, sample = (table.amin(dim=1) < 0).nonzero(as_tuple=True)
         sphere = table[batch, :, sample].argmin(dim=-1)
     gap = (points[sample] - centres[batch, sphere]).norm(dim=-1) - radii[sphere]
-    return torch.zeros(centres.shape[0], dtype=centres.dtype).index_add(0, batch, smooth_hinge(-gap, smoothing))
+    return torch.zeros(centres.shape[0], dtype=centres.dtype).index_add(
+        0, batch, smooth_hinge(-gap, smoothing)
+    )
 
 
 def _config(config: AnnealConfig | None, params: dict) -> AnnealConfig:
     if config is not None:
         return config
     names = {f.name for f in fields(AnnealConfig)}
-    return AnnealConfig(**{k: v for k, v in params.items() if k in names})
+    unknown = sorted(set(params) - names)
+    if unknown:
+        raise UserError(
+            f"refiner 'anneal' has no parameter {unknown[0]!r}; its parameters are "
+            f"{', '.join(sorted(names))} (check the generator's spec params)."
+        )
+    values = {k: v for k, v in params.items() if k in names}
+    if isinstance(values.get("weights"), dict):  # a spec's params are plain JSON
+        values["weights"] = DexGraspNetWeights(**values["weights"])
+    return AnnealConfig(**values)
 
 
 def dexgraspnet_energy_terms(
@@ -144,13 +158,14 @@ def dexgraspnet_energy_terms(
     contact_index: torch.Tensor,
     object_points: torch.Tensor,
     centre: torch.Tensor,
-    weights: DexGraspNetWeights = DexGraspNetWeights(),
+    weights: DexGraspNetWeights | None = None,
 ) -> dict[str, torch.Tensor]:
     """The DexGraspNet energy of hand poses (B, 9 + A) = [t, 6D rotation, actuated] with contacts
     contact_index (B, 4) into the hand's candidates, on object surface samples (M, 3).
 
     Returns {"fc", "distance", "penetration", "self_penetration", "joints", "total"}, each (B,).
     """
+    weights = weights or DexGraspNetWeights()
     actuated = pose[:, 9:]
     wrist = homogeneous(matrix_from_6d(pose[:, 3:9]), pose[:, :3])
     state = hand.forward_kinematics(hand.joints_from_actuated(actuated), wrist)

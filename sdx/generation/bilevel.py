@@ -10,9 +10,9 @@ tangential t_i, s_i) in each contact's frame and a scale k:
 
 G the grasp matrix with torques about the object's centre divided by half its oriented
 bounding-box diagonal (BODex's `obj_gravity_center` / `obj_obb_length`). The QP energy is
-‖G f* − k* w_e‖² at the solution. The QPs of a batch are solved together by proxsuite
-(`BatchQP` + `solve_in_parallel`), every `solve_interval` iterations as BODex does; between
-solves the last forces are kept. The upper level's gradient of the QP energy is taken with
+‖G f* − k* w_e‖² at the solution. The QPs are solved by proxsuite's dense ProxQP (one by one,
+for bitwise reproducibility, see `solve_contact_forces`), every `solve_interval` iterations as
+BODex does; between solves the last forces are kept. The upper level's gradient of the QP energy is taken with
 (f*, k*) held fixed, which is exact (Danskin) because the constraints do not depend on the
 contacts.
 
@@ -21,7 +21,7 @@ line search, joints projected onto their limits) over wrist translation, 6D rota
 actuated joints, on w_g · QP energy + w_d · contact distance + w_c · collision + w_s · self
 collision, fingertip contacts only. Staged targets as in BODex's `grasp_contact_strategy`
 (sim_shadow/fc.yml): until 60 % of the iterations the fingertips aim 1 cm off the surface with
-the QP term (the contact on each fingertip re-chosen as its candidate nearest the surface);
+the QP term (one contact per fingertip, the pad at its tip, as BODex fixes one sphere per finger);
 then the contact points are frozen and the fingertips held 1 cm out (the **pregrasp**, saved at
 80 %); then they close onto the frozen points (the **grasp**). The **squeeze** is one more stage
 sdx adds: the wrist fixed, the joints drive the fingertips `squeeze_depth` into the surface.
@@ -37,20 +37,24 @@ from dataclasses import dataclass, fields
 import numpy as np
 import torch
 
+from sdx.errors import UserError
 from sdx.generation.anneal import object_centre, object_in_hand, smooth_hinge
-from sdx.generation.ground import choose_contacts, fingertip_groups
 from sdx.generation.refined import Refined
 from sdx.generation.seeds import Seeds
 from sdx.transforms import homogeneous, matrix_from_6d, matrix_to_6d
 
-BODEX_HULL = {"inflation": 0.1, "distance": (-0.03, 0.0), "jitter": math.radians(15), "lateral": 0.03,
-              "joint_std": 0.0}
+BODEX_HULL = {
+    "inflation": 0.1,
+    "distance": (-0.03, 0.0),
+    "jitter": math.radians(15),
+    "lateral": 0.03,
+    "joint_std": 0.0,
+}
 """`hull_seeds` parameters of BODex's seeder (sim_shadow/fc.yml `seeder_cfg`): points on the
 convex hull inflated by 0.1 m, the palm moved 0–3 cm toward the object and up to ±3 cm across
 (`jitter_dist`), tilted up to 15° and rolled freely (`jitter_angle`), joints at the preset
 (BODex jitters no joint)."""
 
-_DEBUG = False
 EXTERNAL_FORCES = np.concatenate([np.eye(6)[:3], -np.eye(6)[:3]])
 """(6, 6) the target wrenches w_e: unit forces +x +y +z −x −y −z, no torque."""
 
@@ -110,16 +114,32 @@ class BilevelConfig:
     line_search_steps: int = 4
     """Trial steps per iteration (halving); a candidate that finds no decrease stays put and
     starts its next search from the last, smallest step."""
-    reselect: int = 25
-    """Iterations between re-choosing each fingertip's contact candidate in the first stage."""
     object_points: int = 512
     """Object surface samples tested against the hand's spheres."""
+
+
+def fingertip_pads(hand) -> torch.Tensor:
+    """(n,) per fingertip link, the contact candidate farthest from the link's joint: the pad at
+    the tip, where BODex puts its one contact sphere per finger (e.g. `rh_ffdistal/2`)."""
+    pads = []
+    for link in hand.config.fingertips:
+        index = [i for i, name in enumerate(hand.contact_links) if name == link]
+        if index:
+            reach = hand._contact_xyz[index].norm(dim=-1)
+            pads.append(index[int(reach.argmax())])
+    return torch.tensor(pads, dtype=torch.long)
 
 
 def _config(config: BilevelConfig | None, params: dict) -> BilevelConfig:
     if config is not None:
         return config
     names = {f.name for f in fields(BilevelConfig)}
+    unknown = sorted(set(params) - names)
+    if unknown:
+        raise UserError(
+            f"refiner 'bilevel' has no parameter {unknown[0]!r}; its parameters are "
+            f"{', '.join(sorted(names))} (check the generator's spec params)."
+        )
     values = {k: tuple(v) if isinstance(v, list) else v for k, v in params.items() if k in names}
     return BilevelConfig(**values)
 
@@ -139,11 +159,15 @@ def contact_frames(normals: torch.Tensor) -> torch.Tensor:
     y = torch.tensor([0.0, 1.0, 0.0], dtype=normals.dtype)
     z = torch.tensor([0.0, 0.0, 1.0], dtype=normals.dtype)
     reference = torch.where((inward * y).sum(-1, keepdim=True).abs() > 0.99, z, y)
-    tangent = torch.nn.functional.normalize(reference - (reference * inward).sum(-1, keepdim=True) * inward, dim=-1)
+    tangent = torch.nn.functional.normalize(
+        reference - (reference * inward).sum(-1, keepdim=True) * inward, dim=-1
+    )
     return torch.stack([inward, tangent, torch.linalg.cross(inward, tangent, dim=-1)], dim=-1)
 
 
-def grasp_matrix(points: torch.Tensor, normals: torch.Tensor, centre: torch.Tensor, length: float) -> torch.Tensor:
+def grasp_matrix(
+    points: torch.Tensor, normals: torch.Tensor, centre: torch.Tensor, length: float
+) -> torch.Tensor:
     """(B, 6, 3n) grasp matrix of contacts points (B, n, 3) with outward normals (B, n, 3):
     per contact, the wrench [d; (p − centre)/length × d] of each frame axis d."""
     frames = contact_frames(normals)  # (B, n, 3, 3)
@@ -185,7 +209,12 @@ def _constraints(count: int, config: BilevelConfig) -> tuple[np.ndarray, np.ndar
 
 def solve_contact_forces(grasp: torch.Tensor, config: BilevelConfig) -> np.ndarray:
     """The lower-level QPs for grasp matrices (B, 6, 3n): (B, E, 3n + 1) optimal [f, k] per
-    target wrench, solved in one proxsuite batch."""
+    target wrench, by proxsuite's dense ProxQP.
+
+    The QPs are solved one after another: proxsuite's `BatchQP` + `solve_in_parallel` differs
+    from run to run in the last digits (measured ~1e-12, even on one thread), which would break
+    same seed, same grasps; on one thread the serial loop measured as fast.
+    """
     import proxsuite
 
     dense = proxsuite.proxqp.dense
@@ -193,27 +222,35 @@ def solve_contact_forces(grasp: torch.Tensor, config: BilevelConfig) -> np.ndarr
     batch, _, columns = matrices.shape
     count = columns // 3
     constraint, lower, upper = _constraints(count, config)
-    regularization = np.zeros(columns + 1)
-    regularization[0:columns:3] = config.pressure_regularization
-    problems = dense.BatchQP()
+    regularization = np.diag(np.r_[np.tile([config.pressure_regularization, 0.0, 0.0], count), 0.0])
+    solution = np.empty((batch, len(EXTERNAL_FORCES), columns + 1))
     for b in range(batch):
-        for target in EXTERNAL_FORCES:
+        for e, target in enumerate(EXTERNAL_FORCES):
             stacked = np.concatenate([matrices[b], -target[:, None]], axis=1)  # (6, 3n + 1)
-            hessian = 2.0 * (stacked.T @ stacked + np.diag(regularization))
-            qp = problems.init_qp_in_place(columns + 1, 0, len(constraint))
+            qp = dense.QP(columns + 1, 0, len(constraint))
             qp.settings.eps_abs = 1e-9
             qp.settings.eps_rel = 0.0
-            qp.init(hessian, np.zeros(columns + 1), None, None, constraint, lower, upper)
-    dense.solve_in_parallel(problems, 1)
-    solution = np.stack([problems.get(i).results.x for i in range(batch * len(EXTERNAL_FORCES))])
-    return solution.reshape(batch, len(EXTERNAL_FORCES), columns + 1)
+            qp.init(
+                2.0 * (stacked.T @ stacked + regularization),
+                np.zeros(columns + 1),
+                None,
+                None,
+                constraint,
+                lower,
+                upper,
+            )
+            qp.solve()
+            solution[b, e] = qp.results.x
+    return solution
 
 
 def qp_energy(grasp: torch.Tensor, solution: torch.Tensor) -> torch.Tensor:
     """(B, E) ‖G f − k w_e‖² for grasp matrices (B, 6, 3n) and fixed solutions (B, E, 3n + 1);
     differentiable in G."""
     targets = torch.as_tensor(EXTERNAL_FORCES, dtype=grasp.dtype)
-    residual = torch.einsum("bdc,bec->bed", grasp, solution[..., :-1]) - solution[..., -1:] * targets
+    residual = (
+        torch.einsum("bdc,bec->bed", grasp, solution[..., :-1]) - solution[..., -1:] * targets
+    )
     return (residual**2).sum(-1)
 
 
@@ -225,7 +262,9 @@ def self_collision(hand, state, activation: float, smoothing: float) -> torch.Te
     plus `activation` (m), smoothed over the activation distance, or over `smoothing` (m) when
     it is 0: `terms.self_collision` with cuRobo's activation distance."""
     centres = state.sphere_centers
-    overlap = hand.sphere_radii[:, None] + hand.sphere_radii[None, :] - torch.cdist(centres, centres)
+    overlap = (
+        hand.sphere_radii[:, None] + hand.sphere_radii[None, :] - torch.cdist(centres, centres)
+    )
     cost = smooth_hinge(overlap + activation, activation if activation > 0 else smoothing)
     return (cost * hand.sphere_pair_mask).sum(dim=(1, 2))
 
@@ -251,13 +290,17 @@ class BatchedLBFGS:
         curvature = (step * change).sum(-1)
         keep = curvature > 1e-10 * step.norm(dim=-1) * change.norm(dim=-1)
         self.s[self.head], self.y[self.head] = step, change
-        self.rho[self.head] = torch.where(keep, 1.0 / curvature.clamp(min=1e-30), torch.zeros_like(curvature))
+        self.rho[self.head] = torch.where(
+            keep, 1.0 / curvature.clamp(min=1e-30), torch.zeros_like(curvature)
+        )
         self.valid[self.head] = keep
         self.head = (self.head + 1) % self.s.shape[0]
 
     def direction(self, gradient: torch.Tensor) -> torch.Tensor:
         """(B, D) −H ∇ by the two-loop recursion; −∇ / max|∇| where a candidate has no history."""
-        order = [(self.head - 1 - i) % self.s.shape[0] for i in range(self.s.shape[0])]  # newest first
+        order = [
+            (self.head - 1 - i) % self.s.shape[0] for i in range(self.s.shape[0])
+        ]  # newest first
         q = gradient.clone()
         alphas = {}
         for i in order:
@@ -266,7 +309,9 @@ class BatchedLBFGS:
             alphas[i] = alpha
         gamma = gradient.abs().amax(-1).clamp(min=1e-30).reciprocal()
         for i in reversed(order):  # oldest to newest: the newest valid pair sets the scale
-            ratio = (self.s[i] * self.y[i]).sum(-1) / (self.y[i] * self.y[i]).sum(-1).clamp(min=1e-30)
+            ratio = (self.s[i] * self.y[i]).sum(-1) / (self.y[i] * self.y[i]).sum(-1).clamp(
+                min=1e-30
+            )
             gamma = torch.where(self.valid[i], ratio, gamma)
         r = gamma[:, None] * q
         for i in reversed(order):
@@ -278,20 +323,23 @@ class BatchedLBFGS:
 class _Problem:
     """The upper-level objective of one batch: FK, contacts, the staged terms."""
 
-    def __init__(self, hand, obj, config: BilevelConfig, object_points: torch.Tensor, scale: torch.Tensor):
+    def __init__(
+        self, hand, obj, config: BilevelConfig, object_points: torch.Tensor, scale: torch.Tensor
+    ):
         self.hand, self.obj, self.config = hand, obj, config
         self.object_points = object_points
         self.scale = scale
-        self.groups = fingertip_groups(hand)
         self.centre = object_centre(obj).to(hand.dtype)
         self.length = object_length(obj)
         tips = set(hand.config.fingertips)
         sphere_links = [hand.links[i] for i in hand._sphere_link.tolist()]
         self.on_tip = torch.tensor([link in tips for link in sphere_links])
+        self.chosen = fingertip_pads(hand)  # (n,) the contact candidate of each fingertip
         # Stage state, set by the driver.
-        self.chosen: torch.Tensor | None = None  # (B, n) contact candidate per fingertip
         self.forces: torch.Tensor | None = None  # (B, E, 3n + 1) lower-level solution
-        self.targets: tuple[torch.Tensor, torch.Tensor] | None = None  # frozen points, normals (B, n, 3)
+        self.targets: tuple[torch.Tensor, torch.Tensor] | None = (
+            None  # frozen points, normals (B, n, 3)
+        )
         self.distance = config.stage_distances[0]
         self.collisions = True
 
@@ -306,21 +354,18 @@ class _Problem:
 
     def contacts(self, state):
         """(B, n, 3) the chosen fingertip contacts, their signed distances (B, n), outward normals and projections."""
-        batch = torch.arange(state.batch_size)[:, None]
-        points = state.contact_points[batch, self.chosen]
+        points = state.contact_points[:, self.chosen]
         distance, gradient = self.obj.sdf(points)
         normals = torch.nn.functional.normalize(gradient, dim=-1)
         return points, distance, normals, points - distance[..., None] * normals
-
-    def choose(self, scaled: torch.Tensor) -> None:
-        with torch.no_grad():
-            self.chosen = choose_contacts(self.state(scaled).contact_points, self.obj, self.groups)
 
     def solve(self, scaled: torch.Tensor) -> None:
         with torch.no_grad():
             _, _, normals, surface = self.contacts(self.state(scaled))
             grasp = grasp_matrix(surface, normals, self.centre, self.length)
-            self.forces = torch.as_tensor(solve_contact_forces(grasp, self.config), dtype=scaled.dtype)
+            self.forces = torch.as_tensor(
+                solve_contact_forces(grasp, self.config), dtype=scaled.dtype
+            )
 
     def freeze(self, scaled: torch.Tensor) -> None:
         with torch.no_grad():
@@ -343,13 +388,24 @@ class _Problem:
             parts["regularization"] = ((distance - self.distance) ** 2).mean(-1)
         if self.collisions:
             clearance = self.obj.sdf(state.sphere_centers)[0] - self.hand.sphere_radii  # (B, K)
-            cost = torch.where(self.on_tip, smooth_hinge(-clearance, config.contact_smoothing),
-                               smooth_hinge(config.collision_activation - clearance, config.collision_activation))
-            parts["collision"] = cost.sum(-1) + object_in_hand(self.hand, state, self.object_points,
-                                                               config.contact_smoothing)
-        parts["self"] = self_collision(self.hand, state, config.self_activation, config.contact_smoothing)
-        weights = {"qp": config.w_grasp, "distance": config.w_distance, "regularization": config.w_regularization,
-                   "collision": config.w_collision, "self": config.w_self}
+            cost = torch.where(
+                self.on_tip,
+                smooth_hinge(-clearance, config.contact_smoothing),
+                smooth_hinge(config.collision_activation - clearance, config.collision_activation),
+            )
+            parts["collision"] = cost.sum(-1) + object_in_hand(
+                self.hand, state, self.object_points, config.contact_smoothing
+            )
+        parts["self"] = self_collision(
+            self.hand, state, config.self_activation, config.contact_smoothing
+        )
+        weights = {
+            "qp": config.w_grasp,
+            "distance": config.w_distance,
+            "regularization": config.w_regularization,
+            "collision": config.w_collision,
+            "self": config.w_self,
+        }
         parts["total"] = sum(weights[k] * v for k, v in parts.items())
         return parts
 
@@ -361,16 +417,29 @@ class _Problem:
         return parts["total"].detach(), gradient * free
 
 
-def _minimize(problem: _Problem, scaled: torch.Tensor, free: torch.Tensor, iterations: int, config: BilevelConfig,
-              hooks=None) -> torch.Tensor:
+def _minimize(
+    problem: _Problem,
+    scaled: torch.Tensor,
+    free: torch.Tensor,
+    iterations: int,
+    config: BilevelConfig,
+    hooks=None,
+) -> torch.Tensor:
     """Batched L-BFGS with per-candidate Armijo backtracking. `hooks(it, scaled) -> int` runs
     before each iteration: 1 when it refreshed the objective slightly (new QP forces), 2 when
     it changed it (new stage or contacts), which also clears the curvature history."""
     hand = problem.hand
-    lower = torch.cat([torch.full((9,), -torch.inf, dtype=scaled.dtype), hand.actuated_lower]) / problem.scale
-    upper = torch.cat([torch.full((9,), torch.inf, dtype=scaled.dtype), hand.actuated_upper]) / problem.scale
+    lower = (
+        torch.cat([torch.full((9,), -torch.inf, dtype=scaled.dtype), hand.actuated_lower])
+        / problem.scale
+    )
+    upper = (
+        torch.cat([torch.full((9,), torch.inf, dtype=scaled.dtype), hand.actuated_upper])
+        / problem.scale
+    )
     memory = BatchedLBFGS(scaled.shape[0], scaled.shape[1], config.history, scaled.dtype)
     last_step = torch.ones(scaled.shape[0], dtype=scaled.dtype)
+
     def projected(x: torch.Tensor, g: torch.Tensor) -> torch.Tensor:
         # Joints held at a limit by the gradient do not move; leaving them in would make the
         # Armijo test expect a decrease the projection cannot deliver.
@@ -408,7 +477,11 @@ def _minimize(problem: _Problem, scaled: torch.Tensor, free: torch.Tensor, itera
             trial = torch.clamp(scaled + step[:, None] * direction, lower, upper)
             trial_loss, trial_gradient = evaluate(trial)
             good = ~done & (trial_loss <= loss + 1e-4 * step * slope)
-            new_scaled[good], new_loss[good], new_gradient[good] = trial[good], trial_loss[good], trial_gradient[good]
+            new_scaled[good], new_loss[good], new_gradient[good] = (
+                trial[good],
+                trial_loss[good],
+                trial_gradient[good],
+            )
             done |= good
             if done.all():
                 break
@@ -416,13 +489,18 @@ def _minimize(problem: _Problem, scaled: torch.Tensor, free: torch.Tensor, itera
         memory.update(new_scaled - scaled, new_gradient - gradient)
         memory.reset(~done)
         last_step = step.clamp(min=2.0**-10)  # after a failed search the halved step: start lower
-        if _DEBUG: print(it, "step", step.numpy().round(5), "done", done.numpy(), "loss", loss.numpy().round(5), "g", gradient.abs().amax(-1).numpy().round(4))
         scaled, loss, gradient = new_scaled, new_loss, new_gradient
     return scaled
 
 
-def bilevel(hand, obj, seeds: Seeds, generator: torch.Generator, config: BilevelConfig | None = None,
-            **params) -> Refined:
+def bilevel(
+    hand,
+    obj,
+    seeds: Seeds,
+    generator: torch.Generator,
+    config: BilevelConfig | None = None,
+    **params,
+) -> Refined:
     """Refine `seeds` on `obj` by BODex's bilevel optimization.
 
     Returns the grasp (wrist (B, 4, 4), actuated (B, A)), the staged pregrasp and squeeze, and
@@ -432,11 +510,21 @@ def bilevel(hand, obj, seeds: Seeds, generator: torch.Generator, config: Bilevel
     config = _config(config, params)
     dtype = hand.dtype
     pick = torch.randperm(obj.surface_points.shape[0], generator=generator)[: config.object_points]
-    scale = torch.cat([torch.full((3,), config.step_scale[0]), torch.full((6,), config.step_scale[1]),
-                       torch.full((hand.actuated_dof,), config.step_scale[2])]).to(dtype)
+    scale = torch.cat(
+        [
+            torch.full((3,), config.step_scale[0]),
+            torch.full((6,), config.step_scale[1]),
+            torch.full((hand.actuated_dof,), config.step_scale[2]),
+        ]
+    ).to(dtype)
     problem = _Problem(hand, obj, config, obj.surface_points[pick].to(dtype), scale)
     wrist0 = seeds.wrist.to(dtype)
-    scaled = torch.cat([wrist0[:, :3, 3], matrix_to_6d(wrist0[:, :3, :3]), seeds.actuated.to(dtype)], dim=1) / scale
+    scaled = (
+        torch.cat(
+            [wrist0[:, :3, 3], matrix_to_6d(wrist0[:, :3, :3]), seeds.actuated.to(dtype)], dim=1
+        )
+        / scale
+    )
     everything = torch.ones(scaled.shape[1], dtype=dtype)
     starts = [round(fraction * config.iterations) for fraction in config.stages]
     saved = {}
@@ -452,15 +540,11 @@ def bilevel(hand, obj, seeds: Seeds, generator: torch.Generator, config: Bilevel
                 problem.freeze(current)
             change = 2
         if problem.targets is None:
-            if it > 0 and it % config.reselect == 0:
-                problem.choose(current)
-                change = 2
             if change or (it > 0 and it % config.solve_interval == 0):
                 problem.solve(current)
                 change = max(change, 1)
         return change
 
-    problem.choose(scaled)
     problem.solve(scaled)
     scaled = _minimize(problem, scaled, everything, config.iterations, config, stage_hooks)
     if problem.targets is None:  # fewer iterations than stages: freeze at the end
@@ -479,13 +563,23 @@ def bilevel(hand, obj, seeds: Seeds, generator: torch.Generator, config: Bilevel
     # Squeeze: wrist fixed, fingertips driven past the frozen contacts.
     problem.distance = -config.squeeze_depth
     problem.collisions = False
-    joints_only = torch.cat([torch.zeros(9, dtype=dtype), torch.ones(hand.actuated_dof, dtype=dtype)])
+    joints_only = torch.cat(
+        [torch.zeros(9, dtype=dtype), torch.ones(hand.actuated_dof, dtype=dtype)]
+    )
     squeezed = _minimize(problem, scaled, joints_only, config.squeeze_iterations, config)
     _, squeeze_actuated = problem.pose(squeezed)
 
     records = {f"energy_{k}": v for k, v in grasp_parts.items() if k != "total"}
-    records |= {"energy": grasp_parts["total"], "qp_error": error,
-                "contact_distance_error": grasp_distance.abs().amax(-1)}
-    return Refined(wrist.detach(), actuated.detach(), pre_wrist.detach(),
-                   hand.joints_from_actuated(pre_actuated.detach()),
-                   hand.joints_from_actuated(squeeze_actuated.detach()), records)
+    records |= {
+        "energy": grasp_parts["total"],
+        "qp_error": error,
+        "contact_distance_error": grasp_distance.abs().amax(-1),
+    }
+    return Refined(
+        wrist.detach(),
+        actuated.detach(),
+        pre_wrist.detach(),
+        hand.joints_from_actuated(pre_actuated.detach()),
+        hand.joints_from_actuated(squeeze_actuated.detach()),
+        records,
+    )

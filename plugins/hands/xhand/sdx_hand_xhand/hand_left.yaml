@@ -65,3 +65,29 @@ friction: 0.8
 mass: 1.1
 # UR5e flange -> palm: the flange's +z runs along the fingers (palm -z), 1 cm stand-off.
 mount: {xyz: [0, 0, 0.01], rpy: [3.141592653589793, 0, 0]}
+
+# Grasp types for template generators (Dexonomy-style; docs/hand-yaml.md "templates"). Joint
+# presets are sdx's, chosen so the contact pads face each other at these object sizes (the
+# template radius: power 4.5 cm, pinch 1.7 cm, tripod 2.1 cm, lateral 2.8 cm).
+templates:
+  power:
+    description: whole-hand wrap, palm and all five fingertips on the object
+    joints: {left_thumb_bend: 1.3, left_thumb_rota1: 0.5, left_thumb_rota2: 0.4, left_index_1: 0.7, left_index_2: 0.6,
+             left_mid_1: 0.7, left_mid_2: 0.6, left_ring_1: 0.7, left_ring_2: 0.6, left_pinky_1: 0.7, left_pinky_2: 0.6}
+    contacts: {palm: [left_hand_link], thumb: [left_hand_thumb_rota2_link], index: [left_hand_index_2_link],
+               middle: [left_hand_mid_2_link], ring: [left_hand_ring_2_link], little: [left_hand_pinky_2_link]}
+  pinch:
+    description: thumb tip against index tip, the other fingers tucked
+    joints: {left_thumb_bend: 1.5, left_thumb_rota1: 0.8, left_thumb_rota2: 0.6, left_index_1: 1.0, left_index_2: 0.7,
+             left_mid_1: 1.4, left_mid_2: 1.3, left_ring_1: 1.4, left_ring_2: 1.3, left_pinky_1: 1.4, left_pinky_2: 1.3}
+    contacts: {thumb: [left_hand_thumb_rota2_link], index: [left_hand_index_2_link]}
+  tripod:
+    description: thumb, index and middle tips
+    joints: {left_thumb_bend: 1.5, left_thumb_rota1: 0.7, left_thumb_rota2: 0.5, left_index_1: 0.9, left_index_2: 0.6,
+             left_mid_1: 0.9, left_mid_2: 0.6, left_ring_1: 1.4, left_ring_2: 1.3, left_pinky_1: 1.4, left_pinky_2: 1.3}
+    contacts: {thumb: [left_hand_thumb_rota2_link], index: [left_hand_index_2_link], middle: [left_hand_mid_2_link]}
+  lateral:
+    description: thumb pad against the curled index finger (key grip)
+    joints: {left_thumb_bend: 0.4, left_thumb_rota1: 0.7, left_thumb_rota2: 0.5, left_index_1: 1.4, left_index_2: 1.2,
+             left_mid_1: 1.5, left_mid_2: 1.4, left_ring_1: 1.5, left_ring_2: 1.4, left_pinky_1: 1.5, left_pinky_2: 1.4}
+    contacts: {thumb: [left_hand_thumb_rota2_link], index: [left_hand_index_1_link, left_hand_index_2_link]}

@@ -65,3 +65,29 @@ friction: 0.8
 mass: 1.1
 # UR5e flange -> palm: the flange's +z runs along the fingers (palm -z), 1 cm stand-off.
 mount: {xyz: [0, 0, 0.01], rpy: [3.141592653589793, 0, 0]}
+
+# Grasp types for template generators (Dexonomy-style; docs/hand-yaml.md "templates"). Joint
+# presets are sdx's, chosen so the contact pads face each other at these object sizes (the
+# template radius: power 4.5 cm, pinch 1.7 cm, tripod 2.1 cm, lateral 2.8 cm).
+templates:
+  power:
+    description: whole-hand wrap, palm and all five fingertips on the object
+    joints: {right_thumb_bend: 1.3, right_thumb_rota1: 0.5, right_thumb_rota2: 0.4, right_index_1: 0.7, right_index_2: 0.6,
+             right_mid_1: 0.7, right_mid_2: 0.6, right_ring_1: 0.7, right_ring_2: 0.6, right_pinky_1: 0.7, right_pinky_2: 0.6}
+    contacts: {palm: [right_hand_link], thumb: [right_hand_thumb_rota2_link], index: [right_hand_index_2_link],
+               middle: [right_hand_mid_2_link], ring: [right_hand_ring_2_link], little: [right_hand_pinky_2_link]}
+  pinch:
+    description: thumb tip against index tip, the other fingers tucked
+    joints: {right_thumb_bend: 1.5, right_thumb_rota1: 0.8, right_thumb_rota2: 0.6, right_index_1: 1.0, right_index_2: 0.7,
+             right_mid_1: 1.4, right_mid_2: 1.3, right_ring_1: 1.4, right_ring_2: 1.3, right_pinky_1: 1.4, right_pinky_2: 1.3}
+    contacts: {thumb: [right_hand_thumb_rota2_link], index: [right_hand_index_2_link]}
+  tripod:
+    description: thumb, index and middle tips
+    joints: {right_thumb_bend: 1.5, right_thumb_rota1: 0.7, right_thumb_rota2: 0.5, right_index_1: 0.9, right_index_2: 0.6,
+             right_mid_1: 0.9, right_mid_2: 0.6, right_ring_1: 1.4, right_ring_2: 1.3, right_pinky_1: 1.4, right_pinky_2: 1.3}
+    contacts: {thumb: [right_hand_thumb_rota2_link], index: [right_hand_index_2_link], middle: [right_hand_mid_2_link]}
+  lateral:
+    description: thumb pad against the curled index finger (key grip)
+    joints: {right_thumb_bend: 0.4, right_thumb_rota1: 0.7, right_thumb_rota2: 0.5, right_index_1: 1.4, right_index_2: 1.2,
+             right_mid_1: 1.5, right_mid_2: 1.4, right_ring_1: 1.5, right_ring_2: 1.4, right_pinky_1: 1.5, right_pinky_2: 1.4}
+    contacts: {thumb: [right_hand_thumb_rota2_link], index: [right_hand_index_1_link, right_hand_index_2_link]}
