@@ -44,11 +44,14 @@ class Scale:
 
 
 SCALES = {
-    # Sized to finish every table within ~15 minutes on two cores (see README for the measured time).
-    "quick": Scale(objects="sdx-25", limit=8, candidates=8,
-                   refiner_overrides={"ground": {"steps": 200}, "anneal": {"steps": 300},
-                                      "bilevel": {"steps": 100}}),
-    "paper": Scale(objects="sdx-312", limit=None, candidates=240),
+    # Every table within ~15 minutes on two cores (README gives the measured time): all of
+    # sdx-25, 2 candidates per object, shortened iteration budgets.
+    "quick": Scale(objects="sdx-25", limit=None, candidates=2,
+                   refiner_overrides={"ground": {"steps": 200}, "anneal": {"iterations": 300},
+                                      "bilevel": {"iterations": 150}}),
+    # The paper's protocol: sdx-312, 240 candidates, published iteration counts (DexGraspNet 6000).
+    "paper": Scale(objects="sdx-312", limit=None, candidates=240,
+                   refiner_overrides={"anneal": {"iterations": 6000}}),
 }
 
 

@@ -19,11 +19,14 @@ COMMAND_MODULES = (
     "plugins",
     "hands",
     "objects",
+    "prior",
     "metrics",
     "simulators",
     "generators",
     "synth",
+    "admit",
     "bench",
+    "multidex",
 )
 
 
