@@ -30,6 +30,8 @@ class SynthJob:
     seed: int = 0
     limit: int | None = None
     """Only the first `limit` objects of the set."""
+    admit: str | None = None
+    """Simulator plugin of the admission gate run on each unit after its metrics (None: no gate)."""
 
 
 @dataclass
@@ -38,7 +40,7 @@ class SynthSummary:
 
     def table(self) -> str:
         return format_table(
-            ["object", "candidates", "pen. mm (mean)", "FC", "s/candidate", "status"], self.rows
+            ["object", "candidates", "pen. mm (mean)", "FC", "admitted", "s/candidate", "status"], self.rows
         )
 
 
@@ -68,6 +70,13 @@ def run_synth(
     provenance = {"hand": hand.provenance, "method": record.provenance}
     store = RunStore.open(out, config, provenance, resume=resume)
 
+    simulator = arm = None
+    if job.admit:
+        from sdx.admission import admit_batch, write_funnel
+        from sdx.arm import load_ur5e
+        from sdx.simulation import load_simulator
+
+        simulator, arm = load_simulator(job.admit), load_ur5e()
     summary = SynthSummary()
     bar = tqdm(
         objects,
@@ -85,9 +94,13 @@ def run_synth(
         start = time.perf_counter()
         batch = synthesize(hand, obj, spec, job.n, job.seed)
         evaluate_batch(hand, obj, batch)
+        if simulator is not None:
+            admit_batch(hand, obj, batch, simulator, arm)
         batch.meta["time_total_s"] = time.perf_counter() - start
         store.write_result(batch)
         summary.rows.append(_row(entry.id, batch, "done"))
+    if simulator is not None:
+        write_funnel(store)
     return summary
 
 
@@ -101,6 +114,7 @@ def _row(object_id: str, batch, status: str) -> list:
         len(batch),
         "-" if pen is None else f"{np.mean(pen):.2f}",
         "-" if fc is None else f"{np.mean(fc):.1%}",
+        "-" if "admitted" not in records else f"{np.mean(records['admitted']):.1%}",
         f"{seconds:.3f}",
         status,
     ]

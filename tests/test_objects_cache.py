@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
+import trimesh
 
 from sdx.objects import load_object_set
 from sdx.objects.cache import cache_root, entry_path, read_entry, write_entry
@@ -72,3 +73,23 @@ def test_entry_paths_are_keyed_by_kind_and_key(tmp_path, monkeypatch):
     monkeypatch.setenv("SDX_CACHE", str(tmp_path))
     key = "ab" + "0" * 62
     assert entry_path("prep", key) == tmp_path / "objects" / "prep" / "ab" / f"{key}.sdx"
+
+
+def test_prepare_all_in_worker_processes_matches_one_process(tmp_path, monkeypatch):
+    monkeypatch.setenv("SDX_CACHE", str(tmp_path / "cache"))
+    folder = tmp_path / "objects"
+    folder.mkdir()
+    for name, size in (("block", (0.04, 0.03, 0.02)), ("slab", (0.06, 0.05, 0.01))):
+        trimesh.creation.box(extents=size).export(folder / f"{name}.stl")
+    (folder / "broken.obj").write_text("# empty\n")
+    objects = load_object_set(folder)
+    seen = []
+    records = objects.prepare_all(workers=2, on_result=seen.append)
+    assert [r["id"] for r in records] == ["block", "broken", "slab"]
+    assert [r["ok"] for r in records] == [True, False, True]
+    assert len(seen) == 3 and objects.skipped == [
+        (str(folder / "broken.obj"), records[1]["reason"])
+    ]
+    # The workers filled the shared cache: preparing here now reads what they built.
+    again = objects.prepare_all(workers=1)
+    assert [r.get("built_seconds") for r in again] == [r.get("built_seconds") for r in records]

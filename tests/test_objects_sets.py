@@ -162,3 +162,49 @@ def test_folder_layouts_are_recognised(tmp_path):
     assert objects.layout == "folder"
     assert {(e.id, e.cls) for e in objects} == {("mugs+mug_01", "mugs"), ("camera", "camera")}
     assert all(entry.inspect()[1].is_watertight for entry in objects)
+
+
+def _cli(argv, capsys):
+    import argparse
+
+    from sdx.cli import objects as objects_cli
+
+    parser = argparse.ArgumentParser()
+    objects_cli.add_parser(parser.add_subparsers())
+    args = parser.parse_args(["objects", *argv])
+    status = args.func(args)
+    return status, capsys.readouterr().out
+
+
+def test_cli_list_and_show(capsys, tmp_path, monkeypatch):
+    import json
+
+    status, out = _cli(["list", "sdx-312", "--json"], capsys)
+    listing = json.loads(out)
+    assert status == 0 and len(listing["objects"]) == 312 and len(listing["classes"]) == 25
+    status, out = _cli(["list", "sdx-312"], capsys)
+    assert "312 objects in 25 classes" in out
+    monkeypatch.setenv("SDX_CACHE", str(tmp_path))
+    status, out = _cli(["show", "gen-block-01", "--json"], capsys)
+    shown = json.loads(out)
+    assert status == 0 and shown["class"] == "block" and shown["watertight"] is True
+    assert len(shown["content_hash"]) == 64 and shown["mass_g"] > 0
+    assert len(shown["dimensions_mm"]) == 3
+    status, out = _cli(["show", "gen-block-01"], capsys)
+    for label in ("dimensions", "mass", "watertight", "content hash"):
+        assert label in out
+
+
+def test_sets_are_the_same_on_every_machine():
+    """Golden sizes recorded when sdx-312 was made: a change means the meshes changed."""
+    golden = {
+        ("mug", 3): ([0.097037, 0.080137, 0.085954], 1.15630e-4, 7866),
+        ("camera", 1): ([0.120947, 0.145270, 0.116361], 8.92221e-4, 840),
+    }
+    for (cls, variant), (extents, volume, faces) in golden.items():
+        mesh, _ = catalog._read_generated(cls, variant, f"gen-{cls}-{variant:02d}")
+        mesh.merge_vertices()
+        assert np.allclose(mesh.extents, extents, atol=2e-6), cls
+        assert mesh.volume == pytest.approx(volume, rel=1e-4) and len(mesh.faces) == faces
+    scan, _ = catalog._read_ycb("013_apple")
+    assert content_hash(scan) == "e5574c6113575bf4bdfe8c6e3fc1b2a3359d85bbb1ba571bf96b8f4efb4aec03"

@@ -90,6 +90,8 @@ def _synthetic_options(p) -> None:
         help=f"synthetic pre-grasps per object (default: {DEFAULT_PER_OBJECT})",
     )
     p.add_argument("--seed", type=int, default=0, help="seed of data and training (default: 0)")
+    p.add_argument("--workers", type=int, default=2,
+                   help="processes that synthesise grasps (default: 2; the data do not depend on it)")
     p.add_argument(
         "--exclude-classes",
         default=",".join(DEFAULT_HELD_OUT_CLASSES),
@@ -117,15 +119,14 @@ def _load_objects(set_name: str, limit: int | None = None) -> list:
 def _synthetic_data(set_name: str, args):
     from sdx.human.training import synthetic_set
 
-    excluded = _classes(args.exclude_classes)
-    objects = _load_objects(set_name)
     return synthetic_set(
-        objects,
+        set_name,
         args.per_object,
         seed=args.seed,
-        exclude_classes=excluded,
+        exclude_classes=_classes(args.exclude_classes),
         progress=_progress,
         meta={"object_set": set_name},
+        workers=args.workers,
     )
 
 

@@ -173,7 +173,7 @@ _PRESETS_DEG = {
         (-8, 80, 60, 40),
     ),
     "tripod": (
-        (35, 10, 45, 20),
+        (40, 0, 30, 80),
         (4, 80, 60, 40),
         (0, 80, 60, 40),
         (0, 70, 90, 60),
@@ -186,7 +186,7 @@ _PRESETS_DEG = {
         (0, 70, 90, 60),
         (0, 70, 90, 60),
     ),
-    "lateral": ((0, 0, 20, 80), (0, 60, 85, 45), (0, 70, 90, 55), (0, 75, 95, 60), (0, 75, 95, 60)),
+    "lateral": ((0, 0, 20, 60), (0, 60, 85, 45), (0, 70, 90, 55), (0, 75, 95, 60), (0, 75, 95, 60)),
 }
 GRASP_TYPES = tuple(name for name in _PRESETS_DEG if name not in ("flat", "open"))
 """Closed grasp-type presets: power, hook, precision, tripod, pinch, lateral, spherical."""
@@ -269,7 +269,7 @@ class HumanHand:
         """(3,) unit direction the palm faces, in the hand frame."""
         self.fingers_axis_local = torch.tensor([1.0, 0.0, 0.0], dtype=dtype, device=self.device)
         """(3,) unit direction from the wrist toward the fingers, in the hand frame."""
-        self._cache: dict[tuple, dict[str, torch.Tensor]] = {}
+        self._cache: dict[tuple, dict[str, torch.Tensor]] = {}  # per (dtype, device) constants
 
     # -- constants in the caller's dtype ---------------------------------------------------------
     def _constants(self, dtype: torch.dtype, device: torch.device) -> dict[str, torch.Tensor]:
@@ -375,35 +375,45 @@ class HumanHand:
         its length (the distal one also ends one radius short of the tip keypoint, which is on the
         skin); the palm gets a 3 × 3 grid spanning the wrist and the MCP row.
         """
-        radii_table = self._constants(keypoints.dtype, keypoints.device)["radii"]
-        centres, radii, owner = [], [], []
-        for f in range(5):
-            chain = [1 + 4 * f + s for s in range(4)]
-            for s in range(3):
-                a, b = keypoints[:, chain[s]], keypoints[:, chain[s + 1]]
-                r = radii_table[f, s]
-                fractions = (0.0, 1 / 3, 2 / 3, 1.0) if s == 2 else (0.0, 1 / 3, 2 / 3)
-                for t in fractions:
-                    if s == 2 and t == 1.0:
-                        centres.append(b - torch.nn.functional.normalize(b - a, dim=-1) * r)
-                    else:
-                        centres.append(a + (b - a) * t)
-                    radii.append(r)
-                    owner.append(f)
-        wrist, index_mcp, little_mcp = keypoints[:, 0], keypoints[:, 5], keypoints[:, 17]
-        for u in (0.25, 0.5, 0.8):
-            for v in (0.15, 0.5, 0.85):
-                row = wrist + (index_mcp - wrist) * u * (1 - v) + (little_mcp - wrist) * u * v
-                centres.append(row)
-                radii.append(
-                    torch.as_tensor(PALM_RADIUS, dtype=keypoints.dtype, device=keypoints.device)
-                )
-                owner.append(5)
-        return (
-            torch.stack(centres, dim=1),
-            torch.stack([torch.as_tensor(r) for r in radii]).to(keypoints),
-            torch.tensor(owner, device=keypoints.device),
-        )
+        layout = self._sphere_layout(keypoints.dtype, keypoints.device)
+        start, end = keypoints[:, layout["start"]], keypoints[:, layout["end"]]
+        along = start + (end - start) * layout["fraction"][None, :, None]
+        # The distal end sphere sits one radius short of the tip keypoint, inside the pad.
+        inset = end - torch.nn.functional.normalize(end - start, dim=-1) * layout["radius"][None, :, None]
+        fingers = torch.where(layout["tip_end"][None, :, None], inset, along)
+        palm = layout["palm_weights"] @ keypoints[:, [0, 5, 17]]  # (B, 9, 3)
+        centres = torch.cat([fingers, palm], dim=1)
+        return centres, layout["all_radii"], layout["owner"]
+
+    def _sphere_layout(self, dtype: torch.dtype, device: torch.device) -> dict[str, torch.Tensor]:
+        key = ("spheres", dtype, device)
+        if key not in self._cache:
+            radii_table = self._constants(dtype, device)["radii"]
+            start, end, fraction, tip_end, radius, owner = [], [], [], [], [], []
+            for f in range(5):
+                chain = [1 + 4 * f + s for s in range(4)]
+                for s in range(3):
+                    for t in (0.0, 1 / 3, 2 / 3, 1.0) if s == 2 else (0.0, 1 / 3, 2 / 3):
+                        start.append(chain[s])
+                        end.append(chain[s + 1])
+                        fraction.append(t)
+                        tip_end.append(s == 2 and t == 1.0)
+                        radius.append(float(radii_table[f, s]))
+                        owner.append(f)
+            weights = [
+                [1 - u, u * (1 - v), u * v] for u in (0.25, 0.5, 0.8) for v in (0.15, 0.5, 0.85)
+            ]
+            self._cache[key] = {
+                "start": torch.tensor(start, device=device),
+                "end": torch.tensor(end, device=device),
+                "fraction": torch.tensor(fraction, dtype=dtype, device=device),
+                "tip_end": torch.tensor(tip_end, device=device),
+                "radius": torch.tensor(radius, dtype=dtype, device=device),
+                "palm_weights": torch.tensor(weights, dtype=dtype, device=device),
+                "all_radii": torch.tensor(radius + [PALM_RADIUS] * len(weights), dtype=dtype, device=device),
+                "owner": torch.tensor(owner + [5] * len(weights), device=device),
+            }
+        return self._cache[key]
 
     # -- checks ----------------------------------------------------------------------------------
     def plausibility(

@@ -53,15 +53,15 @@ DEFAULT_CHECKPOINT = Path(__file__).parent / "checkpoints" / "human_prior.pt"
 class PriorConfig:
     """Architecture and diffusion schedule of the prior (saved in the checkpoint)."""
 
-    num_points: int = 512
+    num_points: int = 256
     """Object surface points the encoder sees."""
-    point_widths: tuple[int, ...] = (64, 128, 256)
+    point_widths: tuple[int, ...] = (32, 64, 128)
     """Widths of the shared per-point MLP."""
     object_feature: int = 128
     """Size of the pooled object feature."""
     hidden: int = 256
     """Width of the denoiser's residual blocks."""
-    blocks: int = 4
+    blocks: int = 3
     """Residual blocks in the denoiser."""
     time_embedding: int = 64
     """Size of the sinusoidal timestep embedding."""
@@ -77,7 +77,7 @@ class PriorConfig:
 class TrainConfig:
     """How `train_prior` optimises (saved in the checkpoint card)."""
 
-    steps: int = 6000
+    steps: int = 4000
     """Optimizer steps."""
     objects_per_batch: int = 32
     """Objects per batch (the encoder runs once per object)."""
@@ -310,7 +310,7 @@ class PriorModel:
             "weights": state,
             "translation_mean": self.translation_mean,
             "translation_std": self.translation_std,
-            "card": self.card,
+            "card": json.loads(json.dumps(self.card, default=str)),  # plain JSON types only
         }
         torch.save(payload, path)
         card = dict(self.card)

@@ -93,7 +93,7 @@ class SyntheticConfig:
     """A collision sphere within this distance (m) of the surface is in contact."""
     penetration_tolerance: float = 0.002
     """Deepest soft-tissue overlap (m) with the object accepted at the contact keyframe."""
-    settle_steps: int = 40
+    settle_steps: int = 25
     """Adam steps that settle the required digits onto the surface after closing (0: none)."""
     oversample: int = 4
     """Candidates tried per grasp requested (the invalid ones are dropped)."""
@@ -210,6 +210,12 @@ CLASS_RULES: dict[str, tuple[GraspRule, ...]] = {
         _r("stem_precision", "precision", "side_wrap", span=(-0.7, -0.3), weight=1.5),
         _r("bowl_spherical", "spherical", "side_wrap", span=(0.3, 0.7)),
     ),
+    "cutlery": _HANDLE_TOOL,
+    "dish": (
+        _r("rim_pinch", "pinch", "rim", weight=1.5),
+        _r("rim_precision", "precision", "rim"),
+        _r("edge_lateral", "lateral", "edge_pinch"),
+    ),
     "knife": _HANDLE_TOOL,
     "hammer": _HANDLE_TOOL,
     "screwdriver": _HANDLE_TOOL,
@@ -234,7 +240,9 @@ CLASS_RULES: dict[str, tuple[GraspRule, ...]] = {
         _r("cup_precision", "precision", "side_wrap"),
     ),
 }
-"""Functional grasp rules per object class. A class not listed uses `generic_rules`."""
+"""Functional grasp rules per object class. A class not listed (in sdx-312: hand_tool, toy, block,
+box, fruit, toy_brick) uses `generic_rules`, which reads the object's proportions: a hand tool or a
+banana is wrapped along its long axis, a block or a plum is held like a ball, a box by its faces."""
 
 
 def generic_rules(half_extents: np.ndarray) -> tuple[GraspRule, ...]:
@@ -337,6 +345,16 @@ def _rotate_about(v: np.ndarray, axis: np.ndarray, angle: np.ndarray) -> np.ndar
     return v * cos + np.cross(axis, v) * sin + axis * (axis * v).sum(-1, keepdims=True) * (1 - cos)
 
 
+def _body_axis_point(points: np.ndarray, geo: _ObjectAxes) -> np.ndarray:
+    """A point on the vertical axis of the object's body: the median of the surface samples'
+    horizontal coordinates (a handle holds few samples, so it barely moves the median, unlike the
+    bounding-box centre)."""
+    up = geo.axes["up"]
+    rel = points - geo.center
+    horizontal = rel - np.outer(rel @ up, up)
+    return geo.center + np.median(horizontal, axis=0)
+
+
 def _handle_direction(points: np.ndarray, geo: _ObjectAxes) -> np.ndarray | None:
     """Horizontal unit direction from the body axis to the handle, or None if nothing sticks out.
 
@@ -345,7 +363,7 @@ def _handle_direction(points: np.ndarray, geo: _ObjectAxes) -> np.ndarray | None
     (a handle loop is tall, a spout is a slanted tube) is taken: a heuristic, documented as such.
     """
     up = geo.axes["up"]
-    rel = points - geo.center
+    rel = points - _body_axis_point(points, geo)
     horizontal = rel - np.outer(rel @ up, up)
     radius = np.linalg.norm(horizontal, axis=1)
     body = np.median(radius)
@@ -421,7 +439,7 @@ class _RuleProposer:
             fingers = np.outer(np.cos(phi), u) + np.outer(np.sin(phi), v)
         elif region == "handle":
             direction = self.handle()
-            rel = self.points - geo.center
+            rel = self.points - _body_axis_point(self.points, geo)
             horizontal = rel - np.outer(rel @ up, up)
             radius = np.linalg.norm(horizontal, axis=1).clip(min=1e-9)
             part = ((horizontal @ direction) / radius > math.cos(math.radians(40))) & (
@@ -492,7 +510,7 @@ _GRASP_FINGERS = {
 _THUMB_PATH_OFFSETS = torch.tensor(
     [
         [math.radians(a), math.radians(f), 0.0, 0.0]
-        for a in (-30, -15, 0, 15, 30)
+        for a in (-25, 0, 25)
         for f in (-15, 0, 15)
     ]
 )
@@ -728,11 +746,17 @@ def _place_hands(
         )
         return homogeneous(rotation[:, None].expand(-1, standoff.shape[1], -1, -1), translation)
 
-    def clearance(wrist: torch.Tensor, angles: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """wrist (B, S, 4, 4), angles (B, S, 20) -> per-sphere clearance (B, S, K), owner (K,)."""
+    def clearance(
+        wrist: torch.Tensor, angles: torch.Tensor, groups: tuple[int, ...] | None = None
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """wrist (B, S, 4, 4), angles (B, S, 20) -> per-sphere clearance (B, S, K), owner (K,);
+        only the spheres of `groups` (0 thumb .. 5 palm) when given, to save SDF queries."""
         b, s = wrist.shape[:2]
         keypoints = hand.keypoints(wrist.reshape(b * s, 4, 4), angles.reshape(b * s, -1))
         centres, radii, owner = hand.collision_spheres(keypoints)
+        if groups is not None:
+            keep = torch.isin(owner, torch.tensor(groups))
+            centres, radii, owner = centres[:, keep], radii[keep], owner[keep]
         gap = _object_distance(obj, centres) - radii
         return gap.reshape(b, s, -1), owner
 
@@ -760,7 +784,9 @@ def _place_hands(
     levels = torch.linspace(0, 1, config.closure_levels, dtype=dtype)
     closure = pre_level[:, None] + levels[None] * (1 - pre_level[:, None])  # (B, L)
     angles_l = open_angles + closure[..., None] * (closed - open_angles)[:, None]  # (B, L, 20)
-    gap_l, owner = clearance(wrist[:, None].expand(-1, levels.shape[0], -1, -1), angles_l)
+    gap_l, owner = clearance(
+        wrist[:, None].expand(-1, levels.shape[0], -1, -1), angles_l, groups=(1, 2, 3, 4)
+    )
     arange = torch.arange(batch)
     final = preshape.clone()
     for f in range(1, 5):
@@ -783,7 +809,9 @@ def _place_hands(
     trial = final[:, None, None].expand(-1, k_paths, levels.shape[0], -1).clone()
     trial[..., :4] = thumb_l
     flat_trial = trial.reshape(batch, k_paths * levels.shape[0], -1)
-    gap_t, owner = clearance(wrist[:, None].expand(-1, flat_trial.shape[1], -1, -1), flat_trial)
+    gap_t, owner = clearance(
+        wrist[:, None].expand(-1, flat_trial.shape[1], -1, -1), flat_trial, groups=(0,)
+    )
     g = gap_t[..., owner == 0].amin(-1).reshape(batch, k_paths, -1)  # (B, K, L)
     stop = _stop_level(g.reshape(batch * k_paths, -1), config.penetration_tolerance).reshape(
         batch, k_paths

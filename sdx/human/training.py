@@ -41,6 +41,13 @@ from sdx.human.synthetic import SYNTHETIC_SOURCE, SyntheticConfig, synthesize_pr
 CLOUD_POINTS = 1024
 """Surface samples stored per object; each training step draws `PriorConfig.num_points` of them."""
 
+DEFAULT_HELD_OUT_CLASSES = ("pitcher", "flashlight", "remote")
+"""sdx-312 classes the shipped prior never sees, kept for evaluation: a handled vessel, an elongated
+cylinder and a flat bar, each with relatives in training (teapot/mug, bottle/flute, phone)."""
+
+DEFAULT_PER_OBJECT = 32
+"""Synthetic pre-grasps per object in the default training set."""
+
 
 @dataclass
 class PregraspSet:
@@ -148,38 +155,82 @@ def cloud_of(points: torch.Tensor, normals: torch.Tensor, seed: int = 0) -> torc
     return torch.cat([points[index].float(), normals[index].float()], dim=-1)
 
 
+def _object_grasps(obj: Any, per_object: int, seed: int, config: SyntheticConfig, hand: HumanHand) -> dict:
+    """Synthetic pre-grasps of one object as plain tensors and lists (what a worker sends back)."""
+    grasps = synthesize_pregrasps(obj, per_object, seed=seed, config=config, hand=hand)
+    return {
+        "id": obj.id,
+        "cls": obj.cls,
+        "count": len(grasps),
+        "cloud": cloud_of(obj.surface_points, obj.surface_normals),
+        "wrist": grasps.wrist,
+        "angles": grasps.angles,
+        "keypoints": grasps.keypoints,
+        "grasp_type": list(grasps.grasp_type),
+        "rule": list(grasps.rule),
+    }
+
+
+def _set_worker(job: tuple[str, list[int], int, int, SyntheticConfig]) -> list[dict]:
+    """Worker process: load the given members of a named set and synthesise their grasps."""
+    from sdx.objects import load_object_set
+
+    set_name, indices, per_object, seed, config = job
+    torch.set_num_threads(1)
+    entries = list(load_object_set(set_name))
+    hand = HumanHand()
+    return [_object_grasps(entries[i].load(), per_object, seed, config, hand) for i in indices]
+
+
 def synthetic_set(
-    objects: Iterable[Any],
+    objects: Iterable[Any] | str,
     per_object: int,
     seed: int = 0,
     config: SyntheticConfig | None = None,
     exclude_classes: Iterable[str] = (),
     progress: Callable[[int, str], None] | None = None,
     meta: dict[str, Any] | None = None,
+    workers: int = 1,
 ) -> PregraspSet:
-    """Synthetic pre-grasps of every object (objects whose class is excluded are skipped)."""
+    """Synthetic pre-grasps of every object whose class is not excluded.
+
+    `objects` is an iterable of objects, or the name of an object set (`sdx.objects`), which can
+    then be split over `workers` processes; the result does not depend on `workers`.
+    """
     config = config or SyntheticConfig()
-    hand = HumanHand()
     excluded = set(exclude_classes)
-    ids, wrists, angles, keypoints, types, rules = [], [], [], [], [], []
-    clouds, classes = {}, {}
-    for k, obj in enumerate(objects):
-        if obj.cls in excluded:
-            continue
-        grasps = synthesize_pregrasps(obj, per_object, seed=seed, config=config, hand=hand)
-        if progress:
-            progress(k, f"{obj.id}: {len(grasps)}/{per_object}")
-        if len(grasps) == 0:
-            continue
-        clouds[obj.id] = cloud_of(obj.surface_points, obj.surface_normals)
-        classes[obj.id] = obj.cls
-        ids += [obj.id] * len(grasps)
-        wrists.append(grasps.wrist)
-        angles.append(grasps.angles)
-        keypoints.append(grasps.keypoints)
-        types += list(grasps.grasp_type)
-        rules += list(grasps.rule)
-    if not ids:
+    results: list[dict] = []
+    if isinstance(objects, str):
+        from sdx.objects import load_object_set
+
+        entries = list(load_object_set(objects))
+        chosen = [i for i, e in enumerate(entries) if e.cls not in excluded]
+        if workers > 1:
+            import concurrent.futures
+            import multiprocessing
+
+            chunks = [chosen[w::workers] for w in range(workers)]
+            context = multiprocessing.get_context("spawn")
+            with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
+                jobs = [(objects, c, per_object, seed, config) for c in chunks if c]
+                for part in pool.map(_set_worker, jobs):
+                    results += part
+            order = {entries[i].id: k for k, i in enumerate(chosen)}
+            results.sort(key=lambda r: order[r["id"]])
+            if progress:
+                progress(len(results) - 1, f"{len(results)} objects in {workers} workers")
+        else:
+            objects = (entries[i].load() for i in chosen)
+    if not results:
+        hand = HumanHand()
+        for k, obj in enumerate(objects):
+            if obj.cls in excluded:
+                continue
+            results.append(_object_grasps(obj, per_object, seed, config, hand))
+            if progress:
+                progress(k, f"{obj.id}: {results[-1]['count']}/{per_object}")
+    results = [r for r in results if r["count"] > 0]
+    if not results:
         raise UserError(
             "the synthetic source produced no pre-grasps for these objects; check the object set and --exclude-classes."
         )
@@ -192,13 +243,16 @@ def synthetic_set(
     info.update(meta or {})
     return PregraspSet(
         source=SYNTHETIC_SOURCE,
-        object_ids=ids,
-        wrist=torch.cat(wrists),
-        angles=torch.cat(angles),
-        keypoints=torch.cat(keypoints),
-        clouds=clouds,
-        classes=classes,
-        labels={"grasp_type": types, "rule": rules},
+        object_ids=[r["id"] for r in results for _ in range(r["count"])],
+        wrist=torch.cat([r["wrist"] for r in results]),
+        angles=torch.cat([r["angles"] for r in results]),
+        keypoints=torch.cat([r["keypoints"] for r in results]),
+        clouds={r["id"]: r["cloud"] for r in results},
+        classes={r["id"]: r["cls"] for r in results},
+        labels={
+            "grasp_type": [t for r in results for t in r["grasp_type"]],
+            "rule": [t for r in results for t in r["rule"]],
+        },
         meta=info,
     )
 
@@ -351,7 +405,7 @@ def _train(data, config, train, progress, card) -> tuple[PriorModel, TrainReport
             decay = min(train.ema_decay, (1 + step) / (10 + step))
             for p_ema, p in zip(ema.parameters(), denoiser.parameters()):
                 p_ema.mul_(decay).add_(p.detach(), alpha=1 - decay)
-        losses.append(float(loss))
+        losses.append(loss.item())
         if progress and (step % 100 == 0 or step == train.steps - 1):
             progress(step, float(np.mean(losses[-100:])))
     seconds = time.perf_counter() - start

@@ -21,15 +21,20 @@ Example:
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import functools
 import hashlib
-import multiprocessing
+import json
+import os
+import queue
 import re
+import subprocess
+import sys
+import threading
 import time
 from collections import Counter
 from collections.abc import Callable, Iterator
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -260,6 +265,10 @@ class ObjectSet:
     """How the members were found: builtin, dexgraspnet, ycb, multidex, folder or file."""
     skipped: list[tuple[str, str]] = field(default_factory=list)
     """(path or id, reason) of members that `objects()` could not prepare."""
+    scale: float | None = None
+    """The scale the set was loaded with (so worker processes can load it the same way)."""
+    density: float = DEFAULT_DENSITY
+    """The density the set was loaded with (kg/m^3)."""
 
     def __iter__(self) -> Iterator[ObjectEntry]:
         return iter(self.entries)
@@ -314,21 +323,14 @@ class ObjectSet:
             built_seconds (when the cache entry was built), sdf_bytes and notes, or path and
             reason. Also fills `skipped`.
         """
-        job = functools.partial(_prepare_record, config=config)
-        records: list[dict] = []
-        if workers <= 1:
+        if workers <= 1 or len(self.entries) <= 1:
+            records = []
             for entry in self.entries:
-                records.append(job(entry))
+                records.append(_prepare_record(entry, config))
                 if on_result:
                     on_result(records[-1])
         else:
-            # spawn: a forked torch or Warp runtime is not safe to use in the child.
-            context = multiprocessing.get_context("spawn")
-            with ProcessPoolExecutor(workers, mp_context=context) as pool:
-                for record in pool.map(job, self.entries):
-                    records.append(record)
-                    if on_result:
-                        on_result(record)
+            records = _prepare_in_workers(self, min(workers, len(self.entries)), config, on_result)
         self.skipped = [(r["path"], r["reason"]) for r in records if not r["ok"]]
         return records
 
@@ -339,6 +341,73 @@ class ObjectSet:
         lines = [f"{len(self.skipped)} of {len(self.entries)} objects in {self.name} skipped:"]
         lines += [f"  {path}: {reason}" for path, reason in self.skipped]
         return "\n".join(lines)
+
+
+def _prepare_in_workers(
+    objects: ObjectSet,
+    workers: int,
+    config: PrepareConfig | None,
+    on_result: Callable[[dict], None] | None,
+) -> list[dict]:
+    """Run `sdx.objects.prepare_worker` processes, each on every `workers`-th member.
+
+    Separate interpreters rather than multiprocessing: a forked torch or Warp runtime is not
+    safe to use, and spawn re-runs the caller's main script, which `python -m sdx` is.
+    """
+    settings = json.dumps(dataclasses.asdict(config or PrepareConfig()))
+    command = [
+        sys.executable,
+        "-m",
+        "sdx.objects.prepare_worker",
+        objects.name,
+        "--density",
+        repr(objects.density),
+        "--config",
+        settings,
+        "--workers",
+        str(workers),
+    ]
+    if objects.scale is not None:
+        command += ["--scale", repr(objects.scale)]
+    # One thread per worker: the workers already use every core between them.
+    environment = {**os.environ, "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+    lines: queue.Queue = queue.Queue()
+    processes = []
+    for index in range(workers):
+        process = subprocess.Popen(
+            command + ["--index", str(index)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=environment,
+        )
+        processes.append(process)
+        threading.Thread(target=_forward_lines, args=(process.stdout, lines), daemon=True).start()
+    by_index: dict[int, dict] = {}
+    finished = 0
+    while finished < workers:
+        line = lines.get()
+        if line is None:
+            finished += 1
+            continue
+        record = json.loads(line)
+        by_index[record.pop("index")] = record
+        if on_result:
+            on_result(record)
+    for process in processes:
+        errors = process.stderr.read()
+        if process.wait() != 0:
+            raise RuntimeError(f"an object preparation worker failed:\n{errors}")
+    if len(by_index) != len(objects.entries):
+        raise RuntimeError("object preparation workers returned too few results")
+    return [by_index[i] for i in range(len(objects.entries))]
+
+
+def _forward_lines(stream, lines: queue.Queue) -> None:
+    for line in stream:
+        if line.startswith("{"):
+            lines.put(line)
+    lines.put(None)
 
 
 def _prepare_record(entry: ObjectEntry, config: PrepareConfig | None) -> dict:
@@ -513,7 +582,7 @@ def _file_set(
         if entry.id in seen:
             raise UserError(f"two meshes in {name} map to the object id {entry.id!r}; rename one")
         seen.add(entry.id)
-    return ObjectSet(name=name, entries=entries, layout=layout)
+    return ObjectSet(name=name, entries=entries, layout=layout, scale=scale, density=density)
 
 
 def load_object_set(
@@ -536,7 +605,9 @@ def load_object_set(
         raise UserError(f"--scale must be a positive number, got {scale}")
     name = str(name_or_dir)
     if name in BUILTIN_SETS:
-        return ObjectSet(name=name, entries=BUILTIN_SETS[name][1](density, scale))
+        return ObjectSet(
+            name=name, entries=BUILTIN_SETS[name][1](density, scale), scale=scale, density=density
+        )
     path = Path(name).expanduser()
     if path.is_dir():
         layout, paths = _folder_entries(path)

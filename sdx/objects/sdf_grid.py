@@ -50,7 +50,7 @@ class SDFGridConfig:
     """Successive brick resolutions, in cells per coarse cell edge; each divides the next."""
     accuracy_band: float = 0.02
     """Distance from the surface (m) within which cells are refined to meet the tolerance."""
-    refine_tolerance: float = 0.001
+    refine_tolerance: float = 0.0008
     """Largest disagreement between corner models (m) a cell may keep without refining."""
     padding: float = 0.025
     """Margin (m) of the grid beyond the mesh's bounding box; at least the accuracy band."""

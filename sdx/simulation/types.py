@@ -209,6 +209,11 @@ class GraspKeyframes:
             joints=np.stack([np.asarray(pregrasp, float), joints, np.asarray(squeeze, float)], 1),
         )
 
+    def select(self, index) -> GraspKeyframes:
+        """The candidates at `index` (integer indices or a bool mask)."""
+        index = np.asarray(index)
+        return GraspKeyframes(wrist=self.wrist[index], joints=self.joints[index])
+
     def invalid_reasons(self, hand: SimHand) -> list[str]:
         """Per candidate "" or why it cannot be simulated (non-finite values, wrong joint count)."""
         reasons = []
@@ -242,6 +247,12 @@ class ArmPlan:
     """(4, 4) world pose of the arm base link."""
     tool_from_palm: np.ndarray
     """(4, 4) palm pose in tool0, the mount the plan was solved with."""
+
+    def select(self, index) -> ArmPlan:
+        """The plans of the candidates at `index` (integer indices)."""
+        index = np.asarray(index, dtype=int)
+        return ArmPlan(self.joint_path[index], self.keyframe_waypoint, self.ik_valid[index],
+                       tuple(self.reason[i] for i in index), self.base_pose, self.tool_from_palm)
 
     @classmethod
     def from_reach(cls, result: Any, base_pose: np.ndarray, tool_from_palm: np.ndarray) -> ArmPlan:

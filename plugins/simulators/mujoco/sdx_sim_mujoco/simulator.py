@@ -105,6 +105,8 @@ class _Model:
         self.hand, self.obj = hand, obj
         settings = sim.bench
         spec = mujoco.MjSpec()
+        # MjSpec reads angles (joint ranges) in degrees unless told otherwise; URDF limits are radians.
+        spec.compiler.degree = False
         spec.option.timestep = timestep
         spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
         spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
@@ -133,6 +135,12 @@ class _Model:
         data = np.zeros(len(weld.data))
         data[6], data[10] = 1.0, 1.0  # anchor 0, relative pose identity (w = 1), torque scale 1
         weld.data = data
+
+        # The hand's own link pairs that must not collide (primitives overlapping where links meet);
+        # MuJoCo already skips parent-child bodies, not links joined through geometry-less ones.
+        for a, b in hand.excluded_link_pairs:
+            if f"hand_{a}" in self.hand_bodies and f"hand_{b}" in self.hand_bodies:
+                spec.add_exclude(bodyname1=f"hand_{a}", bodyname2=f"hand_{b}")
 
         for k, name in enumerate(hand.joint_names):
             joint_type = tree.find(f"joint[@name='{name}']").get("type")

@@ -4,15 +4,25 @@ Scenes are built with `sapien.Scene(systems=[PhysxCpuSystem()])` only: a default
 also creates a render system, which asks for a Vulkan device and fails on a machine without one.
 URDFs are composed without visual elements for the same reason.
 
-Several candidates run side by side in one scene (`slots`, spaced `slot_spacing` apart so they
-never touch), and a scene is reused for the next chunk of candidates by resetting poses, so the
-cost of building it is paid once per (hand, object, protocol).
+Several candidates run side by side in one scene (`slots`, spaced `slot_spacing` apart, collision
+groups keeping slots apart). Every chunk of `slots` candidates gets a freshly built scene: PhysX
+keeps solver state across steps that a pose reset does not clear, so a reused scene gives results
+that depend on what ran before (1e-4 to 1e-3 m in the final object height, measured). Fresh
+scenes make a candidate's result depend only on its chunk, so runs are reproducible and the
+same with any number of worker processes. The URDF is parsed once per simulator (parsing was
+85 % of building a scene); building the articulations from the parsed builder is cheap.
+
+`workers > 1` runs chunks in that many worker processes (spawned, each with its own SAPIEN).
+The hand's link pairs listed in `SimHand.excluded_link_pairs` never collide (SAPIEN collision
+group 2 bits, `sdx.simulation.collision`).
 """
 
 from __future__ import annotations
 
+import multiprocessing
 import tempfile
-from dataclasses import dataclass, replace
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -117,12 +127,8 @@ class _Scene:
         object_material = self.scene.create_physical_material(friction, friction, 0.0)
         table_material = self.scene.create_physical_material(sim.table_friction, sim.table_friction, 0.0)
 
-        if arm is not None:
-            urdf_text = arm_hand_urdf(hand, UR5E_URDF, arm.tool_from_palm)
-        else:
-            urdf_text = floating_hand_urdf(hand)
-        urdf_path = Path(sim.work_dir) / f"{hand.name}_{'arm' if arm is not None else 'floating'}.urdf"
-        urdf_path.write_text(urdf_text)
+        builder = sim._articulation_builder(hand, arm)
+        builder.set_scene(self.scene)
         hand_links = self._hand_link_names()
         self.link_names = tuple(hand_links)
 
@@ -140,15 +146,13 @@ class _Scene:
         for index in range(count):
             offset = np.array([index * sim.slot_spacing, 0.0, 0.0])
             self._last_table_shapes = self._add_table(offset, table_material) if table else []
-            loader = self.scene.create_urdf_loader()
-            loader.fix_root_link = True
-            articulation = loader.load(str(urdf_path))
+            articulation = builder.build()
             articulation.set_name(f"slot{index}")
             for link in articulation.get_links():
                 link.disable_gravity = True  # the arm or the virtual joints carry the hand, as a real arm would
                 for shape in link.get_collision_shapes():
                     shape.set_physical_material(hand_material)
-                    shape.set_contact_offset(sim.contact_offset)
+                    shape.set_contact_offset(sim.hand_contact_offset)
             for link in articulation.get_links():
                 bits = exclusion.get(link.get_name(), 0)
                 for shape in link.get_collision_shapes() if bits else ():
@@ -338,24 +342,45 @@ class SapienSimulator:
         slots: int = 8,
         slot_spacing: float = 3.0,
         table_friction: float = 0.5,
-        solver_position_iterations: int = 12,
+        solver_position_iterations: int = 8,
         contact_offset: float = 0.004,
+        hand_contact_offset: float = 0.001,
+        workers: int = 1,
         scene_layout: TableScene = TableScene(),  # noqa: B008 - frozen dataclass, immutable
-        gains: DriveGains = DriveGains(),
+        gains: DriveGains = DriveGains(),  # noqa: B008 - frozen dataclass, immutable
     ) -> None:
+        """`slots`: candidates per scene (at most 32); `slot_spacing` (m) between them.
+        `solver_position_iterations`: PhysX TGS position iterations of every articulation and
+        object. `contact_offset` (m): the object's contact offset; `hand_contact_offset` (m): every
+        hand and arm shape's (see below). `workers`: processes that run chunks in parallel."""
         self.schedule = schedule
         self.slots = int(slots)
+        if not 1 <= self.slots <= 32:
+            raise ValueError("slots must be 1..32 (one SAPIEN collision-group bit each)")
         self.slot_spacing = float(slot_spacing)
         self.table_friction = float(table_friction)
         self.solver_position_iterations = int(solver_position_iterations)
-        # PhysX's 1 cm default makes every pair of neighbouring finger primitives a contact pair;
-        # 4 mm keeps contacts ahead of 2.5 mm/step motions at 240 Hz and costs far less.
+        # PhysX makes a contact pair when two shapes are closer than the sum of their contact
+        # offsets (its default is 2 cm per shape). Object 4 mm + hand 1 mm: hand-object contacts start
+        # 5 mm out, ahead of the <= 1 mm/step finger motions at 240 Hz. The hand's own offset is kept
+        # small because its fingers lie side by side within 8 mm: at 4 mm per hand shape those
+        # finger-finger pairs cost more than the grasp (XHand: 4.0 -> 8.6 rollouts/s CPU at 1 mm).
         self.contact_offset = float(contact_offset)
+        self.hand_contact_offset = float(hand_contact_offset)
+        self.workers = max(1, int(workers))
         self.scene_layout = scene_layout
         self.gains = gains
         self._work = tempfile.TemporaryDirectory(prefix="sdx_sapien_")
         self.work_dir = self._work.name
-        self._cache: tuple[tuple, _Scene] | None = None
+        self._builders: dict[tuple, Any] = {}
+        self._pool: ProcessPoolExecutor | None = None
+
+    def options(self) -> dict[str, Any]:
+        """The constructor arguments, to build an identical simulator (in a worker process)."""
+        return {"schedule": self.schedule, "slots": self.slots, "slot_spacing": self.slot_spacing,
+                "table_friction": self.table_friction, "solver_position_iterations": self.solver_position_iterations,
+                "contact_offset": self.contact_offset, "hand_contact_offset": self.hand_contact_offset,
+                "scene_layout": self.scene_layout, "gains": self.gains}
 
     def settings(self) -> dict[str, Any]:
         import sapien
@@ -368,9 +393,25 @@ class SapienSimulator:
             "friction_combine": "average (PhysX default)",
             "solver_position_iterations": self.solver_position_iterations,
             "contact_offset_m": self.contact_offset,
+            "hand_contact_offset_m": self.hand_contact_offset,
             "slots_per_scene": self.slots,
-            "drive_gains": self.gains.__dict__,
+            "workers": self.workers,
+            "scene_per_chunk": True,
+            "hand_self_collision": "pairs allowed by the hand (SimHand.excluded_link_pairs filtered)",
+            "drive_gains": asdict(self.gains),
         }
+
+    def close(self) -> None:
+        """Stop the worker processes, if any."""
+        if self._pool is not None:
+            self._pool.shutdown(cancel_futures=True)
+            self._pool = None
+
+    def __del__(self) -> None:
+        try:
+            self.close()
+        except Exception:  # interpreter shutdown: the pool's own exit hook stops the workers
+            pass
 
     # ------------------------------------------------------------------ API
 
@@ -401,19 +442,61 @@ class SapienSimulator:
             for b, reason in enumerate(reasons) if reason
         }
         todo = [b for b, reason in enumerate(reasons) if not reason]
-        for start in range(0, len(todo), self.slots):
-            chunk = todo[start : start + self.slots]
-            scene = self._scene(hand, obj, schedule.physics_hz, friction, disturbance is None, arm)
-            if disturbance is None:
-                outcome = self._lift(scene, schedule, keyframes, chunk, arm, record)
-            else:
-                outcome = self._disturb(scene, schedule, disturbance, keyframes, chunk)
-            for b, result in zip(chunk, outcome, strict=False):
+        chunks = [todo[start : start + self.slots] for start in range(0, len(todo), self.slots)]
+        if self.workers > 1 and len(chunks) > 1:
+            pool = self._worker_pool()
+            futures = [pool.submit(_run_chunk, self.options(), protocol, hand, obj, keyframes.select(chunk),
+                                   None if arm is None else arm.select(chunk), record) for chunk in chunks]
+            outcomes = [future.result() for future in futures]
+        else:
+            outcomes = [self._run_chunk(protocol, hand, obj, keyframes, chunk, arm, record) for chunk in chunks]
+        for chunk, outcome in zip(chunks, outcomes, strict=True):
+            for b, result in zip(chunk, outcome, strict=True):
+                result.candidate = b
                 result.settings = settings
                 results[b] = result
         return [results[b] for b in range(len(keyframes))]
 
     # ------------------------------------------------------------------ internals
+
+    def _run_chunk(self, protocol: str, hand: SimHand, obj: SimObject, keyframes: GraspKeyframes,
+                   chunk: list[int], arm: ArmPlan | None, record: bool) -> list[SimResult]:
+        """Simulate candidates `chunk` (indices into keyframes) in a freshly built scene."""
+        disturbance = DISTURBANCE_PROTOCOLS.get(protocol)
+        schedule = self.schedule if disturbance is None else replace(
+            self.schedule, physics_hz=disturbance.physics_hz, control_hz=min(self.schedule.control_hz, disturbance.physics_hz))
+        friction = hand.friction if disturbance is None or disturbance.friction is None else disturbance.friction
+        scene = _Scene(self, hand, obj, len(chunk), schedule.physics_hz, friction, disturbance is None, arm)
+        if disturbance is None:
+            return self._lift(scene, schedule, keyframes, chunk, arm, record)
+        return self._disturb(scene, schedule, disturbance, keyframes, chunk)
+
+    def _worker_pool(self) -> ProcessPoolExecutor:
+        if self._pool is None:
+            # spawn, not fork: a forked PhysX (and torch) state is not safe to use in the child.
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"),
+                                             initializer=_init_worker)
+        return self._pool
+
+    def _articulation_builder(self, hand: SimHand, arm: ArmPlan | None) -> Any:
+        """The parsed SAPIEN articulation builder of the floating hand or the arm with the hand."""
+        key = (hand.name, str(hand.urdf_path), None if arm is None else arm.tool_from_palm.tobytes())
+        if key not in self._builders:
+            import sapien
+
+            if arm is not None:
+                urdf_text = arm_hand_urdf(hand, UR5E_URDF, arm.tool_from_palm)
+            else:
+                urdf_text = floating_hand_urdf(hand)
+            urdf_path = Path(self.work_dir) / f"{hand.name}_{'arm' if arm is not None else 'floating'}_{len(self._builders)}.urdf"
+            urdf_path.write_text(urdf_text)
+            loader = sapien.Scene(systems=[sapien.physx.PhysxCpuSystem()]).create_urdf_loader()
+            loader.fix_root_link = True
+            builders, actors, _ = loader.parse(str(urdf_path))
+            if len(builders) != 1 or actors:
+                raise ValueError(f"{urdf_path}: expected one articulation, got {len(builders)} and {len(actors)} actors")
+            self._builders[key] = builders[0]
+        return self._builders[key]
 
     def _result_settings(self, protocol, hand, obj, schedule, friction, on_arm) -> dict[str, Any]:
         return {
@@ -427,18 +510,11 @@ class SapienSimulator:
             "phase_durations_s": schedule.durations(),
             "lift_height_m": schedule.lift_height,
             "lift_threshold_m": schedule.lift_threshold,
+            "solver_position_iterations": self.solver_position_iterations,
             "on_arm": on_arm,
             "hand": hand.name,
             "object": obj.name,
         }
-
-    def _scene(self, hand, obj, physics_hz, friction, table, arm) -> _Scene:
-        key = (hand.name, str(hand.urdf_path), obj.name, id(obj), physics_hz, friction, table,
-               None if arm is None else arm.tool_from_palm.tobytes())
-        if self._cache is None or self._cache[0] != key:
-            self._cache = None  # free the old scene before building the next
-            self._cache = (key, _Scene(self, hand, obj, self.slots, physics_hz, friction, table, arm))
-        return self._cache[1]
 
     def _initial_q(self, scene: _Scene, slot: _Slot, root: np.ndarray | None, wrist: np.ndarray, joints: np.ndarray,
                    arm_q: np.ndarray | None) -> np.ndarray:
@@ -587,3 +663,22 @@ def _quaternions(poses: np.ndarray) -> np.ndarray:
     from scipy.spatial.transform import Rotation
 
     return Rotation.from_matrix(poses[:, :3, :3]).as_quat(scalar_first=True)
+
+
+_WORKER: dict[str, Any] = {}
+"""Per worker process: the simulator it reuses (keyed by its options), so each worker parses a URDF once."""
+
+
+def _init_worker() -> None:
+    import torch
+
+    torch.set_num_threads(1)  # one core per worker process
+
+
+def _run_chunk(options: dict[str, Any], protocol: str, hand: SimHand, obj: SimObject, keyframes: GraspKeyframes,
+               arm: ArmPlan | None, record: bool) -> list[SimResult]:
+    """Worker side of `SapienSimulator.run`: every candidate of `keyframes` as one chunk."""
+    key = repr(sorted(options.items()))
+    if _WORKER.get("key") != key:
+        _WORKER.update(key=key, simulator=SapienSimulator(**options))
+    return _WORKER["simulator"]._run_chunk(protocol, hand, obj, keyframes, list(range(len(keyframes))), arm, record)
