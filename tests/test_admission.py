@@ -22,7 +22,13 @@ from sdx.hands import load_hand
 from sdx.registry import find_plugins
 from sdx.simulation import GraspKeyframes, PhaseSchedule, SimHand, load_simulator
 from sdx.simulation.collision import excluded_link_pairs, exclusion_bits
-from sdx.simulation.testing import BOX_SIZE, FINGER_TRAVEL, box_grasp_pose, box_object, parallel_gripper
+from sdx.simulation.testing import (
+    BOX_SIZE,
+    FINGER_TRAVEL,
+    box_grasp_pose,
+    box_object,
+    parallel_gripper,
+)
 from sdx.store import RunStore
 
 HANDS = sorted(find_plugins("sdx.hands"))
@@ -245,7 +251,7 @@ def _rest_error(simulator: str, hand_name: str, filtered: bool = True) -> float:
     return float(np.abs(trajectory.joint_position[at_one_second] - trajectory.joint_target[at_one_second]).max())
 
 
-@pytest.mark.parametrize("simulator", ["sapien", "mujoco"])
+@pytest.mark.parametrize("simulator", ["sapien", "mujoco", "maniskill"])
 @pytest.mark.parametrize("name", HANDS)
 def test_every_hand_holds_its_open_preset_at_rest(simulator, name):
     assert _rest_error(simulator, name) < 0.05

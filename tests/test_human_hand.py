@@ -42,7 +42,7 @@ def test_rest_bones_are_the_published_lengths(hand):
 
 
 def test_ranges_are_the_aaos_ranges_in_radians():
-    limits = dict(zip(JOINT_NAMES, JOINT_LIMITS))
+    limits = dict(zip(JOINT_NAMES, JOINT_LIMITS, strict=True))
     assert limits["index_mcp_flexion"] == pytest.approx((math.radians(-45), math.radians(90)))
     assert limits["middle_pip_flexion"] == pytest.approx((0.0, math.radians(100)))
     assert limits["thumb_cmc_abduction"] == pytest.approx((0.0, math.radians(70)))

@@ -318,7 +318,7 @@ def _object_axes(points: np.ndarray) -> _ObjectAxes:
     spans = [(np.ptp(points @ v), v) for v in vt]
     spans.sort(key=lambda item: -item[0])
     axes = {"up": np.array([0.0, 0.0, 1.0])}
-    for name, (_, v) in zip(("long", "mid", "short"), spans):
+    for name, (_, v) in zip(("long", "mid", "short"), spans, strict=True):
         axes[name] = v / np.linalg.norm(v)
     lo, hi = {}, {}
     for name, v in axes.items():

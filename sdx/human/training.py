@@ -122,8 +122,8 @@ class PregraspSet:
                     wrist=torch.from_numpy(data["wrist"]),
                     angles=torch.from_numpy(data["angles"]),
                     keypoints=torch.from_numpy(data["keypoints"]),
-                    clouds={i: torch.from_numpy(c) for i, c in zip(ids, data["clouds"])},
-                    classes={i: str(c) for i, c in zip(ids, data["cloud_classes"])},
+                    clouds={i: torch.from_numpy(c) for i, c in zip(ids, data["clouds"], strict=True)},
+                    classes={i: str(c) for i, c in zip(ids, data["cloud_classes"], strict=True)},
                     labels={
                         k[6:]: [str(v) for v in data[k]]
                         for k in data.files
@@ -328,12 +328,14 @@ class TrainReport:
 
 def train_prior(
     data: PregraspSet,
-    config: PriorConfig = PriorConfig(),
-    train: TrainConfig = TrainConfig(),
+    config: PriorConfig | None = None,
+    train: TrainConfig | None = None,
     progress: Callable[[int, float], None] | None = None,
     card: dict[str, Any] | None = None,
 ) -> tuple[PriorModel, TrainReport]:
     """Fit the DDPM to `data` with L_diff; returns the EMA model and a report."""
+    config = config or PriorConfig()
+    train = train or TrainConfig()
     previous_threads = torch.get_num_threads()
     torch.set_num_threads(max(1, train.threads))
     try:
@@ -403,7 +405,7 @@ def _train(data, config, train, progress, card) -> tuple[PriorModel, TrainReport
         schedule.step()
         with torch.no_grad():
             decay = min(train.ema_decay, (1 + step) / (10 + step))
-            for p_ema, p in zip(ema.parameters(), denoiser.parameters()):
+            for p_ema, p in zip(ema.parameters(), denoiser.parameters(), strict=True):
                 p_ema.mul_(decay).add_(p.detach(), alpha=1 - decay)
         losses.append(loss.item())
         if progress and (step % 100 == 0 or step == train.steps - 1):

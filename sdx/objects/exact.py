@@ -2,7 +2,7 @@
 
 This is the reference that the fast grid SDF (`sdx.objects.sdf`) is built from and checked against.
 Warp runs its kernels on one CPU thread; measured here it answers about 0.3-0.6 M queries/s on a
-16k-triangle YCB scan, some 60x faster than trimesh's closest-point query, but well under the
+16k-triangle YCB scan, some 35-60x faster than trimesh's closest-point query, but well under the
 2 M queries/s an optimizer needs, which is why queries go through the grid.
 
 Example:
@@ -82,7 +82,7 @@ def _build_kernels(wp: Any) -> dict[str, Any]:
         tid = wp.tid()
         p = points[tid]
         # Angle-weighted pseudo-normals give the exact sign on a watertight, consistently
-        # wound mesh (what `sdx.objects.repair` delivers); measured here it is 6x faster than
+        # wound mesh (what `make_watertight` delivers); measured here it is 6x faster than
         # the winding-number sign near the surface, where most grid nodes are.
         hit = wp.mesh_query_point_sign_normal(mesh_id, p, max_distance, 1.0e-6)
         if hit.result:
@@ -123,8 +123,9 @@ def _build_kernels(wp: Any) -> dict[str, Any]:
 class ExactMeshDistance:
     """Exact signed distance (positive outside) and closest surface point for one mesh.
 
-    The mesh must be watertight with outward normals (`sdx.objects.repair` makes it so). `query`
-    takes the sign from the angle-weighted pseudo-normal at the closest point, which is fast but
+    The mesh must be watertight with outward normals (`sdx.objects.meshes.make_watertight`
+    makes it so). `query` takes the sign from the angle-weighted pseudo-normal at the closest
+    point, which is fast but
     flips on about 1 point in 30 000 on YCB scans (near-degenerate or self-touching triangles);
     `winding_sign` is the robust definition of inside (generalized winding number > 1/2), six
     times slower near the surface. The grid builder uses the first and checks it with the second.

@@ -6,7 +6,7 @@ the class (a mug's handle is a ring, a D or a rounded square; a camera is a comp
 grip and a long lens). Solids are built with manifold3d, whose booleans always return a closed,
 manifold mesh, so every generated object is watertight by construction.
 
-Frame: z up, the object standing (or lying) the way it rests on a table; `sdx.objects.catalog`
+Frame: z up, the object standing (or lying) the way it rests on a table; preparation
 moves the origin to the bottom centre of the bounding box afterwards. All sizes are metres.
 
 Example:

@@ -90,6 +90,13 @@ def headless_patches():
             setattr(owner, name, original)
 
 
+def _srdf(hand: SimHand) -> str:
+    """An SRDF disabling collisions between `hand.excluded_link_pairs`."""
+    pairs = "".join(f'  <disable_collisions link1="{a}" link2="{b}" reason="Default"/>\n'
+                    for a, b in hand.excluded_link_pairs)
+    return f'<?xml version="1.0"?>\n<robot name="{hand.name}_floating">\n{pairs}</robot>\n'
+
+
 def _agent_class(hand: SimHand, urdf_path: Path, stiffness: np.ndarray, damping: np.ndarray, force: np.ndarray):
     """A ManiSkill agent class for the floating `hand` (one PD joint-position controller on all joints)."""
     from mani_skill.agents.base_agent import BaseAgent
@@ -137,6 +144,9 @@ def _base_env():
             self.candidate = 0
             urdf_path = Path(self._work.name) / f"{hand.name}_floating.urdf"
             urdf_path.write_text(floating_hand_urdf(hand))
+            # SAPIEN's URDF loader reads <name>.srdf beside the URDF: the hand's link pairs that must not
+            # collide (overlapping primitives where links meet), one collision-group bit per pair.
+            urdf_path.with_suffix(".srdf").write_text(_srdf(hand))
             stiffness, damping, force = self._gains()
             agent = _agent_class(hand, urdf_path, stiffness, damping, force)
             self.action_joint_names = tuple(VIRTUAL_JOINTS) + tuple(hand.joint_names)

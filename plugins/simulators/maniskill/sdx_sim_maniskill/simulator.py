@@ -48,7 +48,7 @@ class ManiSkillSimulator:
         if arm is not None:
             from sdx.errors import UserError
 
-            raise UserError("the maniskill simulator plays the floating hand only; use --sim sapien for the arm")
+            raise UserError("the maniskill simulator plays the floating hand only; use --sim sapien for the arm, or `sdx admit --floating`")
         schedule = self.schedule
         reasons = keyframes.invalid_reasons(hand)
         settings = {"simulator": self.name, "protocol": protocol, "friction": hand.friction, "table_friction": 0.5,
@@ -74,7 +74,8 @@ class ManiSkillSimulator:
                 columns = [order.index(n) for n in VIRTUAL_JOINTS] + [order.index(n) for n in hand.joint_names]
                 action_index = [base.action_joint_names.index(order[c]) for c in columns]
                 heights = [float(base.object.pose.p[0, 2])]
-                poses, contacts = [], []
+                poses, contacts, measured = [], [], []
+                hand_columns = [order.index(n) for n in hand.joint_names]
                 links = [link for name, link in base.agent.robot.links_map.items() if not name.startswith("sdx_")]
                 link_names = tuple(link.name for link in links)
                 for c in range(len(plan.phase)):
@@ -85,6 +86,7 @@ class ManiSkillSimulator:
                     heights.append(pose[2])
                     poses.append(pose)
                     if record:
+                        measured.append(base.agent.robot.get_qpos()[0].cpu().numpy().astype(float)[hand_columns])
                         contacts.append([bool(base.scene.get_pairwise_contact_forces(link, base.object).norm() > 0)
                                          for link in links])
                 lifted, rise = lift_verdict(np.array(heights), plan.lift_start + 1, schedule.lift_threshold)
@@ -97,7 +99,7 @@ class ManiSkillSimulator:
                     trajectory = Trajectory(
                         rate_hz=schedule.control_hz, phase_names=PHASES, phase=plan.phase, object_pose=np.array(poses),
                         wrist_target=np.concatenate([plan.wrist[:, :3, 3], Rotation.from_matrix(plan.wrist[:, :3, :3]).as_quat(scalar_first=True)], 1),
-                        joint_target=plan.joints, joint_position=np.full_like(plan.joints, np.nan),
+                        joint_target=plan.joints, joint_position=np.array(measured),
                         contact_links=link_names, contacts=np.array(contacts, dtype=bool))
                 results.append(SimResult(b, protocol, lifted, reason, settings=settings,
                                          measurements={"max_rise_m": rise, "final_rise_m": heights[-1] - heights[0]},

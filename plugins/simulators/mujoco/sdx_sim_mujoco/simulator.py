@@ -320,7 +320,7 @@ class MujocoSimulator:
         if arm is not None:
             from sdx.errors import UserError
 
-            raise UserError("the mujoco simulator plays the floating hand only; use --sim sapien for the arm")
+            raise UserError("the mujoco simulator plays the floating hand only; use --sim sapien for the arm, or `sdx admit --floating`")
         reasons = keyframes.invalid_reasons(hand)
         if protocol == "dexgraspbench":
             model = self._model(hand, obj, False, False, self.bench.timestep, self.bench.friction)
