@@ -15,12 +15,10 @@ $(STAMP): pyproject.toml constraints.txt $(wildcard plugins/*/*/pyproject.toml)
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[dev]" $(addprefix -e ,$(PLUGIN_DIRS))
 	touch $@
 
-# Until `sdx bench` is built this runs what exists: the hand list, the hand checks and the
-# benchmark scripts.
+# The main job: every comparison table and plot at the quick scale, into runs/bench
+# (re-running resumes; delete the folder to start over).
 bench: $(STAMP)
-	$(BIN)/sdx hands list
-	$(BIN)/sdx hands check $$($(BIN)/sdx hands list --json | $(BIN)/python -c "import json,sys; print(' '.join(h['name'] for h in json.load(sys.stdin)))") | grep -E "PASS|FAIL"
-	for script in benchmarks/*.py; do $(BIN)/python $$script || exit 1; done
+	$(BIN)/sdx bench --hand xhand --out runs/bench --resume
 
 test: $(STAMP)
 	$(BIN)/python -m pytest

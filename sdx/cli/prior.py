@@ -75,8 +75,12 @@ def add_parser(subparsers) -> None:
     ev.add_argument("--n", type=int, default=32, help="samples per object (default: 32)")
     ev.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
     ev.add_argument("--limit", type=int, help="only the first K objects of the set")
+    ev.add_argument("--seen-stride", type=int, default=1,
+                    help="score every K-th object of the seen classes (held-out ones: all; default: 1)")
     ev.add_argument("--out", type=Path, help="also write the full per-object result as JSON")
     ev.add_argument("--json", action="store_true", help="print JSON")
+    ev.add_argument("--write-card", action="store_true",
+                    help="add the summary to the checkpoint's JSON card (the .pt is not changed)")
     ev.set_defaults(func=run_eval)
 
 
@@ -283,13 +287,30 @@ def run_eval(args) -> int:
         if args.held_out is not None
         else tuple(prior.card.get("data", {}).get("held_out_classes", []))
     )
-    objects = _load_objects(args.objects, args.limit)
+    from sdx.objects import load_object_set
+
+    entries = list(load_object_set(args.objects))[: args.limit]
+    seen = [e for e in entries if e.cls not in held_out]
+    chosen = {e.id for e in seen[:: max(1, args.seen_stride)]} | {e.id for e in entries if e.cls in held_out}
+    objects = [e.load() for e in entries if e.id in chosen]
     result = evaluate_prior(prior, objects, held_out, n=args.n, seed=args.seed)
+    result["object_set"] = args.objects
+    result["seen_stride"] = args.seen_stride
     result["checkpoint"] = str(args.checkpoint or "default")
     result["source"] = prior.source
     if args.out:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(json.dumps(result, indent=2) + "\n")
+    if args.write_card:
+        from sdx.human.prior import DEFAULT_CHECKPOINT
+
+        card_path = (args.checkpoint or DEFAULT_CHECKPOINT).with_suffix(".json")
+        card = json.loads(card_path.read_text()) if card_path.is_file() else {}
+        card["evaluation"] = {
+            "command": "sdx prior " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["prior"] else None,
+            **{k: v for k, v in result.items() if k != "objects"},
+        }
+        card_path.write_text(json.dumps(card, indent=2, sort_keys=True) + "\n")
     metrics = [
         ("keypoint_penetration_share", "{:.1%}"),
         ("tissue_penetration_share", "{:.1%}"),
