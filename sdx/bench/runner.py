@@ -197,23 +197,49 @@ def run_bench(config: BenchConfig, out: Path, resume: bool = False, progress: Te
                                      provenance, resume=True)
     spec_of = {m: s for table_specs in specs.values() for m, s in table_specs.items()}
     todo = [u for u in units if not stores[u.hand].has_result(u.method, u.object_id)]
+    failed: dict[tuple[str, str], str] = {}
     bar = tqdm(total=len(units), initial=len(units) - len(todo), desc="bench", unit="unit", file=progress,
                disable=progress is None, dynamic_ncols=True)
+
+    def settle(unit: Unit, error: UserError | None) -> None:
+        # A method that cannot run (a missing checkpoint, a hand without keypoints) fails its
+        # own rows with the reason; the other methods and every finished unit are kept.
+        if error is not None:
+            failed.setdefault((unit.hand, unit.method), str(error))
+        bar.update()
+
     try:
         if config.workers <= 1:
             for unit in todo:
+                if (unit.hand, unit.method) in failed:
+                    settle(unit, None)
+                    continue
                 bar.set_postfix_str(f"{unit.hand}/{unit.method}/{unit.object_id}: {', '.join(unit.stages)}")
-                run_unit(unit, spec_of[unit.method], config, str(stores[unit.hand].root))
-                bar.update()
+                try:
+                    run_unit(unit, spec_of[unit.method], config, str(stores[unit.hand].root))
+                    settle(unit, None)
+                except UserError as error:
+                    settle(unit, error)
         else:
             with ProcessPoolExecutor(max_workers=config.workers, mp_context=_spawn()) as pool:
-                futures = [pool.submit(run_unit, u, spec_of[u.method], config, str(stores[u.hand].root)) for u in todo]
+                futures = {pool.submit(run_unit, u, spec_of[u.method], config, str(stores[u.hand].root)): u
+                           for u in todo}
                 for future in as_completed(futures):
-                    unit, _ = future.result()
-                    bar.set_postfix_str(f"done {unit.hand}/{unit.method}/{unit.object_id}")
-                    bar.update()
+                    unit = futures[future]
+                    try:
+                        future.result()
+                        bar.set_postfix_str(f"done {unit.hand}/{unit.method}/{unit.object_id}")
+                        settle(unit, None)
+                    except UserError as error:
+                        settle(unit, error)
     finally:
         bar.close()
+    for (hand, method), reason in failed.items():
+        for name in missing:
+            if method in specs[name]:
+                missing[name][method] = f"failed: {reason}"
+        if progress is not None:
+            print(f"sdx: {method} on {hand} could not run: {reason}", file=progress)
 
     tables = build_tables(config, stores, specs, missing)
     for table in tables:
@@ -245,7 +271,7 @@ def build_tables(config: BenchConfig, stores, specs, missing) -> list:
         else:
             store = stores.get(table.hand or config.hand)
             for method in specs[name]:
-                if store is not None:
+                if store is not None and not missing[name].get(method, "").startswith("failed"):
                     results[method] = [store.read_result(method, o) for _, o in store.results(method)]
             rows_missing = missing[name]
         context = {"hand": table.hand or config.hand, "friction": DEFAULT_FRICTION, "candidates": config.candidates,

@@ -293,6 +293,8 @@ def _format_measured(column: Column, value: Any) -> Any:
 
 
 def _format_paper(column: Column, value: Any) -> Any:
+    if column.stat == "objects_with_any":
+        return None  # the papers report no per-object success rate
     if value is None or isinstance(value, str):
         return value
     if column.stat in ("rate", "objects_with_any") and value <= 1.0:
@@ -360,10 +362,18 @@ def build_table(
                 + [_format_paper(c, paper.get(c.key)) for c in measured_cols]
             )
     caption = _fill(spec.caption, context)
+    for name, reason in missing.items():
+        if reason.startswith("failed"):
+            caption += f" {label(name, name)} {reason}."
     source = spec.paper.get("source")
     if source:
         caption += f" Paper values: {source}."
     return Table(spec, headers, rows, caption, _fill(spec.title, context))
+
+
+def _short(reason: str) -> str:
+    """Cell text for a row that has no values; a failure's reason goes to the caption."""
+    return "failed (see caption)" if reason.startswith("failed") else reason
 
 
 def _count_rate(values: dict, key: str) -> str:
