@@ -30,7 +30,7 @@ from sdx.cli._table import format_table
 
 def ik_rates(targets: int, candidates: int) -> list[list]:
     from sdx.arm import ReachConfig, TableScene, check_reach, lift_keyframe, load_ur5e, solve_ik
-    from sdx.arm.transforms import rotation_exp
+    from sdx.transforms import rotation_exp
 
     arm = load_ur5e()
     generator = torch.Generator().manual_seed(0)

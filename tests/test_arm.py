@@ -18,7 +18,7 @@ from sdx.arm import (
     mount_transform,
     solve_ik,
 )
-from sdx.arm.transforms import rotation_angle_between
+from sdx.transforms import rotation_angle_between
 
 
 @pytest.fixture(scope="module")

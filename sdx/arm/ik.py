@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import torch
 
 from sdx.arm.model import ArmModel
-from sdx.arm.transforms import rotation_log
+from sdx.transforms import rotation_log
 
 
 @dataclass(frozen=True)

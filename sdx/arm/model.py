@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from sdx.arm.transforms import axis_angle_matrix, pose_matrix
+from sdx.transforms import axis_angle_matrix, pose_matrix
 from sdx.errors import ConfigError
 
 UR5E_URDF = Path(str(resources.files("sdx.arm") / "ur5e.urdf"))

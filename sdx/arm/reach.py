@@ -23,7 +23,7 @@ import torch
 from sdx.arm.ik import IKConfig, refine, solve_ik, wrap_toward
 from sdx.arm.model import ArmModel
 from sdx.arm.scene import TableScene
-from sdx.arm.transforms import interpolate_poses, invert_pose
+from sdx.transforms import interpolate_poses, invert_pose
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sdx.arm.transforms import pose_matrix
+from sdx.transforms import pose_matrix
 from sdx.errors import ConfigError
 
 

@@ -18,6 +18,7 @@ import yaml
 
 from sdx.errors import ConfigError
 from sdx.hands.urdf import UrdfModel, read_urdf
+from sdx.transforms import pose_matrix
 
 FORMAT_VERSION = 1
 HUMAN_FINGERS = ("thumb", "index", "middle", "ring", "little")
@@ -207,17 +208,6 @@ class _Reader:
         return value
 
 
-def _rpy_matrix(xyz: np.ndarray, rpy: np.ndarray) -> np.ndarray:
-    r, p, y = rpy
-    rx = np.array([[1, 0, 0], [0, math.cos(r), -math.sin(r)], [0, math.sin(r), math.cos(r)]])
-    ry = np.array([[math.cos(p), 0, math.sin(p)], [0, 1, 0], [-math.sin(p), 0, math.cos(p)]])
-    rz = np.array([[math.cos(y), -math.sin(y), 0], [math.sin(y), math.cos(y), 0], [0, 0, 1]])
-    pose = np.eye(4)
-    pose[:3, :3] = rz @ ry @ rx
-    pose[:3, 3] = xyz
-    return pose
-
-
 def load_hand_config(path: str | Path) -> HandConfig:
     """Read and validate a hand.yaml and the URDF it names."""
     path = Path(path).expanduser().resolve()
@@ -372,7 +362,7 @@ def load_hand_config(path: str | Path) -> HandConfig:
     mount = None
     if raw.get("mount") is not None:
         m = r.mapping(raw["mount"], "mount", {"xyz", "rpy"})
-        mount = _rpy_matrix(
+        mount = pose_matrix(
             r.vector(m.get("xyz", [0, 0, 0]), "mount.xyz"),
             r.vector(m.get("rpy", [0, 0, 0]), "mount.rpy"),
         )
