@@ -16,8 +16,10 @@ of the same object (a seed the training data did not use):
   lower is more diverse);
 - plausibility: share of samples `HumanHand.plausibility` accepts.
 
-The same numbers are computed for the proposals themselves (`reference`), and the approach agreement
-for uniformly random approach directions (`random_approach`), so the prior's numbers have a scale.
+The same numbers are computed for a second, independent draw of synthetic proposals (seed
+`proposal_seed + 1`) against the first (`reference`: what the source itself scores, since 32 hands
+cover an object only sparsely), and the approach error of uniformly random directions
+(`random_approach_error_deg_mean`), so the prior's numbers have a scale.
 """
 
 from __future__ import annotations
@@ -142,7 +144,14 @@ def evaluate_prior(
             continue
         sample = prior.sample(obj, n, seed=seed)
         scores = hand_scores(obj, sample.wrist, sample.angles, reference.wrist, hand)
-        own = hand_scores(obj, reference.wrist, reference.angles, reference.wrist, hand)
+        # A second, independent draw of the synthetic source scored the same way: how close the
+        # proposals come to themselves (32 hands cover an object only sparsely).
+        second = synthesize_pregrasps(
+            obj, proposals, seed=proposal_seed + 1, config=synthetic, hand=hand
+        )
+        if len(second) < 2:
+            continue
+        own = hand_scores(obj, second.wrist, second.angles, reference.wrist, hand)
         scores["random_approach_error_deg_mean"] = random_approach_error(
             reference.approach, n, seed
         )

@@ -223,12 +223,18 @@ def synthetic_set(
             objects = (entries[i].load() for i in chosen)
     if not results:
         hand = HumanHand()
-        for k, obj in enumerate(objects):
-            if obj.cls in excluded:
-                continue
-            results.append(_object_grasps(obj, per_object, seed, config, hand))
-            if progress:
-                progress(k, f"{obj.id}: {results[-1]['count']}/{per_object}")
+        # One thread, as in the workers, so the numbers do not depend on how the work was split.
+        threads = torch.get_num_threads()
+        torch.set_num_threads(1)
+        try:
+            for k, obj in enumerate(objects):
+                if obj.cls in excluded:
+                    continue
+                results.append(_object_grasps(obj, per_object, seed, config, hand))
+                if progress:
+                    progress(k, f"{obj.id}: {results[-1]['count']}/{per_object}")
+        finally:
+            torch.set_num_threads(threads)
     results = [r for r in results if r["count"] > 0]
     if not results:
         raise UserError(
