@@ -191,7 +191,7 @@ def run_bench(config: BenchConfig, out: Path, resume: bool = False, progress: Te
         methods = sorted({u.method for u in units if u.hand == hand})
         provenance = {"hand": hand_provenance, "methods": {}}
         for m in methods:
-            base = next(t.variants.get(m, {}).get("base", m) for t in builtin_tables().values())
+            base = next((t.variants[m]["base"] for t in builtin_tables().values() if m in t.variants), m)
             provenance["methods"][m] = find_record("sdx.generators", base).provenance
         stores[hand] = RunStore.open(out / hand, {"bench": resolved, "hand": hand, "methods": methods},
                                      provenance, resume=True)
