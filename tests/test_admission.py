@@ -258,6 +258,5 @@ def test_every_hand_holds_its_open_preset_at_rest(simulator, name):
 
 
 def test_shadow_needs_its_overlapping_links_filtered():
-    if "shadow" not in HANDS:
-        pytest.skip("the shadow hand plugin is not installed")
+    # Shadow is a built-in plugin, installed by `make`.
     assert _rest_error("sapien", "shadow", filtered=False) > 0.3  # unfiltered, it pushes itself apart
