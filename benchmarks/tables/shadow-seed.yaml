@@ -13,7 +13,7 @@ columns:
 caption: >-
   BODex's bilevel refiner on Shadow with its own convex-hull seeds and with the human prior's seeds
   (a config change: the seeder swapped). Valid = admitted (A_coll ∧ A_FC ∧ A_IK ∧ A_lift).
-  {candidates} candidates in all, seed {seed}.
+  {candidates} candidates per object, {objects} objects, seed {seed}.
 paper:
   source: SynManDex (arXiv 2606.09798), Shadow Hand diagnostic (384 candidates)
   rows:
