@@ -195,7 +195,12 @@ def matrix_from_6d(six: torch.Tensor) -> torch.Tensor:
     """(..., 6) -> (..., 3, 3) by Gram–Schmidt on the two columns; the third is their cross product."""
     a, b = six[..., :3], six[..., 3:]
     x = torch.nn.functional.normalize(a, dim=-1)
-    y = torch.nn.functional.normalize(b - (x * b).sum(-1, keepdim=True) * x, dim=-1)
+    y = b - (x * b).sum(-1, keepdim=True) * x
+    # Parallel columns leave y undefined; any unit vector perpendicular to x then completes the frame.
+    helper = torch.eye(3, dtype=six.dtype, device=six.device)[x.abs().argmin(-1)]
+    fallback = torch.cross(x, helper, dim=-1)
+    degenerate = y.norm(dim=-1, keepdim=True) < 1e-6 * b.norm(dim=-1, keepdim=True).clamp(min=1e-12)
+    y = torch.nn.functional.normalize(torch.where(degenerate, fallback, y), dim=-1)
     z = torch.cross(x, y, dim=-1)
     return torch.stack([x, y, z], dim=-1)
 

@@ -118,7 +118,7 @@ def grasp_plot(hand_name: str, method: str, batch, config, path: Path) -> Path:
         # Frame the object with room for the fingers around it.
         centre = mesh.bounds.mean(0)
         radius = 0.9 * float(np.max(mesh.extents)) + 0.04
-        for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
+        for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre, strict=True):
             setter(c - radius, c + radius)
         ax.set_title(f"{title}: Q1 {q1[index]:.3f}, pen {pen[index]:.1f} mm", fontsize=9)
         ax.set_axis_off()

@@ -53,7 +53,7 @@ def fingertip_groups(hand) -> list[torch.Tensor]:
     groups = []
     for link in hand.config.fingertips:
         idx = torch.tensor(
-            [i for i, l in enumerate(hand.contact_links) if l == link], dtype=torch.long
+            [i for i, name in enumerate(hand.contact_links) if name == link], dtype=torch.long
         )
         if len(idx):
             groups.append(idx)

@@ -334,7 +334,7 @@ class Hand:
 
         surface = [(link, *link_samples(link, self.surface_spacing)) for link in self.links]
         self._surface_link = torch.tensor(
-            [link_index[l] for l, p, _ in surface for _ in range(len(p))],
+            [link_index[name] for name, p, _ in surface for _ in range(len(p))],
             dtype=torch.long,
             device=self.device,
         )

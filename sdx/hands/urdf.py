@@ -6,9 +6,9 @@ Parsing goes through yourdfpy; every failure becomes a `ConfigError` naming the 
 from __future__ import annotations
 
 import math
-from xml.etree import ElementTree
 from dataclasses import dataclass
 from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 

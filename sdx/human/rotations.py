@@ -14,6 +14,9 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+# The 6D form, frames and homogeneous poses are shared with the rest of sdx.
+from sdx.transforms import frame_from_axes, homogeneous, matrix_from_6d, matrix_to_6d  # noqa: F401
+
 
 def axis_angle_matrix(axis_angle: torch.Tensor) -> torch.Tensor:
     """Rodrigues' formula: (..., 3) axis·angle vectors -> (..., 3, 3) rotation matrices."""
@@ -73,40 +76,3 @@ def quaternion_wxyz_matrix(quaternion: np.ndarray) -> np.ndarray:
         ],
         axis=-1,
     ).reshape(*q.shape[:-1], 3, 3)
-
-
-def matrix_to_6d(rotation: torch.Tensor) -> torch.Tensor:
-    """(..., 3, 3) -> (..., 6): the first two columns, column-major (x axis, then y axis)."""
-    return torch.cat([rotation[..., :, 0], rotation[..., :, 1]], dim=-1)
-
-
-def matrix_from_6d(six: torch.Tensor) -> torch.Tensor:
-    """(..., 6) -> (..., 3, 3) by Gram–Schmidt on the two columns; the third is their cross product."""
-    a, b = six[..., :3], six[..., 3:]
-    x = torch.nn.functional.normalize(a, dim=-1)
-    y = b - (x * b).sum(-1, keepdim=True) * x
-    # Parallel columns leave y undefined; any unit vector perpendicular to x then completes the frame.
-    helper = torch.eye(3, dtype=six.dtype, device=six.device)[x.abs().argmin(-1)]
-    fallback = torch.cross(x, helper, dim=-1)
-    degenerate = y.norm(dim=-1, keepdim=True) < 1e-6 * b.norm(dim=-1, keepdim=True).clamp(min=1e-12)
-    y = torch.nn.functional.normalize(torch.where(degenerate, fallback, y), dim=-1)
-    z = torch.cross(x, y, dim=-1)
-    return torch.stack([x, y, z], dim=-1)
-
-
-def frame_from_axes(x_axis: torch.Tensor, z_axis: torch.Tensor) -> torch.Tensor:
-    """Right-handed rotation (..., 3, 3) with the given z axis and x axis projected orthogonal to it."""
-    z = torch.nn.functional.normalize(z_axis, dim=-1)
-    x = x_axis - (x_axis * z).sum(-1, keepdim=True) * z
-    x = torch.nn.functional.normalize(x, dim=-1)
-    y = torch.cross(z, x, dim=-1)
-    return torch.stack([x, y, z], dim=-1)
-
-
-def homogeneous(rotation: torch.Tensor, translation: torch.Tensor) -> torch.Tensor:
-    """(..., 3, 3) and (..., 3) -> (..., 4, 4)."""
-    pose = torch.zeros(*rotation.shape[:-2], 4, 4, dtype=rotation.dtype, device=rotation.device)
-    pose[..., :3, :3] = rotation
-    pose[..., :3, 3] = translation
-    pose[..., 3, 3] = 1.0
-    return pose
