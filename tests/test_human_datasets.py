@@ -44,7 +44,11 @@ def fake_mano(rest_keypoints: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 @pytest.fixture
 def rest_keypoints() -> np.ndarray:
-    return HumanHand(dtype=torch.float64).local_keypoints(torch.zeros(1, 20, dtype=torch.float64))[0].numpy()
+    return (
+        HumanHand(dtype=torch.float64)
+        .local_keypoints(torch.zeros(1, 20, dtype=torch.float64))[0]
+        .numpy()
+    )
 
 
 def test_mano_chain_rotates_descendants_only(rest_keypoints):
@@ -54,16 +58,24 @@ def test_mano_chain_rotates_descendants_only(rest_keypoints):
     posed = mano_keypoints(template, regressor, np.zeros((1, 3)), pose, np.zeros((1, 3)))[0]
     moved = np.linalg.norm(posed - rest_keypoints, axis=1) > 1e-9
     assert np.nonzero(moved)[0].tolist() == [7, 8]  # index DIP and tip
-    assert np.linalg.norm(posed[7] - posed[6]) == pytest.approx(np.linalg.norm(rest_keypoints[7] - rest_keypoints[6]))
+    assert np.linalg.norm(posed[7] - posed[6]) == pytest.approx(
+        np.linalg.norm(rest_keypoints[7] - rest_keypoints[6])
+    )
     # A global rotation turns the hand about the wrist; transl moves everything.
     orient = np.array([[0.3, -0.2, 0.5]])
-    posed = mano_keypoints(template, regressor, orient, np.zeros((1, 45)), np.array([[0.1, 0.2, 0.3]]))[0]
+    posed = mano_keypoints(
+        template, regressor, orient, np.zeros((1, 45)), np.array([[0.1, 0.2, 0.3]])
+    )[0]
     rotation = axis_angle_matrix(torch.as_tensor(orient))[0].numpy()
-    expected = (rest_keypoints - rest_keypoints[0]) @ rotation.T + rest_keypoints[0] + [0.1, 0.2, 0.3]
+    expected = (
+        (rest_keypoints - rest_keypoints[0]) @ rotation.T + rest_keypoints[0] + [0.1, 0.2, 0.3]
+    )
     assert np.allclose(posed, expected, atol=1e-12)
 
 
-def write_grab(root: Path, rest_keypoints: np.ndarray, frames: int = 120, contact_at: int = 80) -> dict:
+def write_grab(
+    root: Path, rest_keypoints: np.ndarray, frames: int = 120, contact_at: int = 80
+) -> dict:
     """One GRAB sequence: a flat right hand moving straight onto a box; the object is rotated."""
     template, regressor = fake_mano(rest_keypoints)
     (root / "tools/subject_meshes/male").mkdir(parents=True)
@@ -77,7 +89,10 @@ def write_grab(root: Path, rest_keypoints: np.ndarray, frames: int = 120, contac
     # 3 mm per frame, reaching it around `contact_at`.
     lowest = rest_keypoints[:, 2].min()
     height = 0.03 + 0.012 - lowest + 0.003 * (contact_at - np.arange(frames))
-    local = rest_keypoints[None] + np.stack([np.full(frames, -0.09), np.zeros(frames), height], 1)[:, None]
+    local = (
+        rest_keypoints[None]
+        + np.stack([np.full(frames, -0.09), np.zeros(frames), height], 1)[:, None]
+    )
     object_orient = np.tile([0.2, -0.4, 0.9], (frames, 1))
     object_transl = np.tile([0.5, -0.1, 0.8], (frames, 1))
     rodrigues = axis_angle_matrix(torch.as_tensor(object_orient))[0].numpy()
@@ -91,13 +106,21 @@ def write_grab(root: Path, rest_keypoints: np.ndarray, frames: int = 120, contac
         obj_name=np.array("cube"),
         n_frames=np.array(frames),
         rhand=np.array(
-            {"params": {"global_orient": hand_orient, "fullpose": np.zeros((frames, 45)), "transl": transl},
-             "vtemp": "tools/subject_meshes/male/s1_rhand.ply"},
+            {
+                "params": {
+                    "global_orient": hand_orient,
+                    "fullpose": np.zeros((frames, 45)),
+                    "transl": transl,
+                },
+                "vtemp": "tools/subject_meshes/male/s1_rhand.ply",
+            },
             dtype=object,
         ),
         object=np.array(
-            {"params": {"global_orient": object_orient, "transl": object_transl},
-             "object_mesh": "tools/object_meshes/contact_meshes/cube.ply"},
+            {
+                "params": {"global_orient": object_orient, "transl": object_transl},
+                "object_mesh": "tools/object_meshes/contact_meshes/cube.ply",
+            },
             dtype=object,
         ),
     )

@@ -34,7 +34,9 @@ def random_angles(hand: HumanHand, batch: int, seed: int, share: float = 1.0) ->
 def test_rest_bones_are_the_published_lengths(hand):
     lengths = hand.rest_bone_lengths() * 1000  # mm, bone ending at keypoints 1..20
     # MANO mean shape, wrist to the first keypoint of each finger.
-    assert lengths[[0, 4, 8, 12, 16]].tolist() == pytest.approx([38.6, 90.6, 94.7, 86.1, 81.8], abs=1e-6)
+    assert lengths[[0, 4, 8, 12, 16]].tolist() == pytest.approx(
+        [38.6, 90.6, 94.7, 86.1, 81.8], abs=1e-6
+    )
     # Buryanov & Kotiuk 2010: proximal, middle, distal + soft tip (index), thumb metacarpal etc.
     assert lengths[[5, 6, 7]].tolist() == pytest.approx([39.8, 22.4, 15.8 + 3.8], abs=1e-6)
     assert lengths[[1, 2, 3]].tolist() == pytest.approx([46.2, 31.6, 21.7 + 5.7], abs=1e-6)
@@ -106,7 +108,7 @@ def test_plausibility_flags_each_failure(hand):
 def test_fit_recovers_a_pose_from_its_keypoints(hand):
     wrist, angles = random_wrist(6, 3), random_angles(hand, 6, 4, share=0.6)
     target = hand.keypoints(wrist, angles)
-    fit = hand.fit(target, steps=400)
+    fit = hand.fit(target, steps=250)
     assert float(fit.residual.max()) < 0.003  # m, mean keypoint error
     assert torch.allclose(hand.keypoints(fit.wrist, fit.angles), target, atol=0.01)
     assert bool(((fit.angles >= hand.lower - 1e-9) & (fit.angles <= hand.upper + 1e-9)).all())

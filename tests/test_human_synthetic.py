@@ -22,8 +22,14 @@ def prepared(object_id: str, cls: str, mesh: trimesh.Trimesh):
     """A prepared object from a mesh, with a coarser SDF grid than the default (tests stay fast)."""
     from sdx.objects import ObjectEntry, PrepareConfig, SDFGridConfig
 
-    entry = ObjectEntry(id=object_id, cls=cls, source="test", license="test", reader=lambda: (mesh, {}))
-    return entry.load(PrepareConfig(surface_samples=1024, sdf=SDFGridConfig(coarse_spacing=0.006, refine_factors=(2,))))
+    entry = ObjectEntry(
+        id=object_id, cls=cls, source="test", license="test", reader=lambda: (mesh, {})
+    )
+    return entry.load(
+        PrepareConfig(
+            surface_samples=1024, sdf=SDFGridConfig(coarse_spacing=0.006, refine_factors=(2,))
+        )
+    )
 
 
 @pytest.fixture(scope="module")
@@ -36,7 +42,9 @@ def objects(tmp_path_factory):
         handle.apply_translation([0.055, 0.0, 0.0])  # the handle sticks out along +x
         mug = trimesh.boolean.union([body, handle], engine="manifold")
         yield {
-            "bottle": prepared("test-bottle", "bottle", trimesh.creation.cylinder(radius=0.033, height=0.2)),
+            "bottle": prepared(
+                "test-bottle", "bottle", trimesh.creation.cylinder(radius=0.033, height=0.2)
+            ),
             "mug": prepared("test-mug", "mug", mug),
         }
 
@@ -59,7 +67,11 @@ def test_grasps_are_labelled_synthetic_and_human(bottle_grasps):
     assert set(bottle_grasps.rule) <= {r.name for r in CLASS_RULES["bottle"]}
     hand = HumanHand()
     assert bool(hand.plausibility(bottle_grasps.angles, bottle_grasps.keypoints).plausible.all())
-    assert torch.allclose(hand.keypoints(bottle_grasps.wrist, bottle_grasps.angles), bottle_grasps.keypoints, atol=1e-6)
+    assert torch.allclose(
+        hand.keypoints(bottle_grasps.wrist, bottle_grasps.angles),
+        bottle_grasps.keypoints,
+        atol=1e-6,
+    )
     assert torch.allclose(hand.approach(bottle_grasps.wrist), bottle_grasps.approach, atol=1e-6)
 
 
@@ -67,7 +79,9 @@ def test_contact_keyframe_touches_and_precontact_is_retreated_and_clear(objects,
     obj, g, hand = objects["bottle"], bottle_grasps, HumanHand()
     config = SyntheticConfig()
     # Contact keyframe: at least three digits within the contact band, nothing deeper than the tolerance.
-    centres, radii, owner = hand.collision_spheres(hand.keypoints(g.contact_wrist, g.contact_angles))
+    centres, radii, owner = hand.collision_spheres(
+        hand.keypoints(g.contact_wrist, g.contact_angles)
+    )
     gap = obj.sdf(centres.reshape(-1, 3))[0].reshape(len(g), -1) - radii
     touching = torch.stack([gap[:, owner == d].amin(1) <= config.contact_band for d in range(5)], 1)
     assert bool((touching.sum(1) >= 3).all())
@@ -79,6 +93,10 @@ def test_contact_keyframe_touches_and_precontact_is_retreated_and_clear(objects,
     assert float(retreat.min()) >= 0.05 - 1e-6 and float(retreat.max()) <= 0.09 + 1e-6
     # ...and no keypoint is inside the object.
     assert float(obj.sdf(g.keypoints.reshape(-1, 3))[0].min()) > 0
+    # Neither frame reaches under the table the object stands on (z = 0).
+    for keypoints in (g.keypoints, hand.keypoints(g.contact_wrist, g.contact_angles)):
+        centres, radii, _ = hand.collision_spheres(keypoints)
+        assert float((centres[..., 2] - radii).min()) >= -config.table_tolerance - 1e-6
 
 
 def test_mug_handle_rules_come_from_the_handle_side(objects):

@@ -14,14 +14,18 @@ from sdx.human import HumanHand, PriorModel, load_default_prior
 from sdx.human.prior import DEFAULT_CHECKPOINT, PriorConfig, TrainConfig
 from sdx.human.training import PregraspSet, synthetic_set, train_prior
 
-TINY = PriorConfig(num_points=64, point_widths=(16, 32), object_feature=16, hidden=32, blocks=1, sample_steps=8)
+TINY = PriorConfig(
+    num_points=64, point_widths=(16, 32), object_feature=16, hidden=32, blocks=1, sample_steps=8
+)
 
 
 @pytest.fixture(scope="module")
 def objects(tmp_path_factory):
     from sdx.objects import ObjectEntry, PrepareConfig, SDFGridConfig
 
-    config = PrepareConfig(surface_samples=1024, sdf=SDFGridConfig(coarse_spacing=0.006, refine_factors=(2,)))
+    config = PrepareConfig(
+        surface_samples=1024, sdf=SDFGridConfig(coarse_spacing=0.006, refine_factors=(2,))
+    )
     meshes = {
         "test-can": ("can", trimesh.creation.cylinder(radius=0.03, height=0.11)),
         "test-ball": ("ball", trimesh.creation.icosphere(subdivisions=2, radius=0.035)),
@@ -29,7 +33,9 @@ def objects(tmp_path_factory):
     with pytest.MonkeyPatch.context() as patch:
         patch.setenv("SDX_CACHE", str(tmp_path_factory.mktemp("cache")))
         yield [
-            ObjectEntry(id=i, cls=c, source="test", license="test", reader=lambda m=m: (m, {})).load(config)
+            ObjectEntry(
+                id=i, cls=c, source="test", license="test", reader=lambda m=m: (m, {})
+            ).load(config)
             for i, (c, m) in meshes.items()
         ]
 
@@ -43,8 +49,11 @@ def data(objects) -> PregraspSet:
 def trained(data):
     losses = []
     model, report = train_prior(
-        data, TINY, TrainConfig(steps=120, objects_per_batch=2, grasps_per_object=8, threads=1),
-        progress=lambda step, loss: losses.append(loss), card={"data": {"source": data.source}},
+        data,
+        TINY,
+        TrainConfig(steps=120, objects_per_batch=2, grasps_per_object=8, threads=1),
+        progress=lambda step, loss: losses.append(loss),
+        card={"data": {"source": data.source}},
     )
     return model, report, losses
 
@@ -69,24 +78,36 @@ def test_sampling_is_deterministic_and_human(objects, trained):
     assert torch.equal(a.wrist, b.wrist) and torch.equal(a.angles, b.angles)
     c = model.sample(obj, 5, seed=8)
     assert not torch.allclose(a.wrist, c.wrist)
-    assert a.wrist.shape == (5, 4, 4) and a.keypoints.shape == (5, 21, 3) and a.approach.shape == (5, 3)
+    assert (
+        a.wrist.shape == (5, 4, 4)
+        and a.keypoints.shape == (5, 21, 3)
+        and a.approach.shape == (5, 3)
+    )
     assert a.source == "synthetic" and a.object_id == obj.id
     hand = HumanHand()
     assert bool(((a.angles >= hand.lower - 1e-6) & (a.angles <= hand.upper + 1e-6)).all())
     assert torch.allclose(hand.keypoints(a.wrist, a.angles), a.keypoints, atol=1e-5)
     rotation = a.wrist[:, :3, :3]
-    assert torch.allclose(rotation.transpose(1, 2) @ rotation, torch.eye(3).expand(5, 3, 3), atol=1e-5)
+    assert torch.allclose(
+        rotation.transpose(1, 2) @ rotation, torch.eye(3).expand(5, 3, 3), atol=1e-5
+    )
 
 
 def test_checkpoint_round_trip(tmp_path, objects, trained):
     model = trained[0]
     path = model.save(tmp_path / "prior.pt", half=False)
     again = PriorModel.load(path)
-    assert torch.equal(again.sample(objects[1], 4, seed=1).wrist, model.sample(objects[1], 4, seed=1).wrist)
+    assert torch.equal(
+        again.sample(objects[1], 4, seed=1).wrist, model.sample(objects[1], 4, seed=1).wrist
+    )
     card = json.loads(path.with_suffix(".json").read_text())
     assert card["checkpoint"]["bytes"] == path.stat().st_size
     half = PriorModel.load(model.save(tmp_path / "half.pt"))
-    assert torch.allclose(half.sample(objects[1], 4, seed=1).wrist, again.sample(objects[1], 4, seed=1).wrist, atol=0.02)
+    assert torch.allclose(
+        half.sample(objects[1], 4, seed=1).wrist,
+        again.sample(objects[1], 4, seed=1).wrist,
+        atol=0.02,
+    )
 
 
 def test_shipped_checkpoint_has_its_card_and_samples(objects):
@@ -104,12 +125,41 @@ def test_cli_trains_and_samples(tmp_path, objects, data, capsys, monkeypatch):
     data_path = data.save(tmp_path / "data.npz")
     assert PregraspSet.load(data_path).digest() == data.digest()
     ckpt = tmp_path / "tiny.pt"
-    assert main(["prior", "train", "--data", str(data_path), "--steps", "3", "--threads", "1", "--out", str(ckpt)]) == 0
+    assert (
+        main(
+            [
+                "prior",
+                "train",
+                "--data",
+                str(data_path),
+                "--steps",
+                "3",
+                "--threads",
+                "1",
+                "--out",
+                str(ckpt),
+            ]
+        )
+        == 0
+    )
     folder = tmp_path / "meshes"
     folder.mkdir()
     trimesh.creation.cylinder(radius=0.03, height=0.1).export(folder / "bottle.obj")
     out = tmp_path / "seeds.npz"
-    argv = ["prior", "sample", "--objects", str(folder), "--n", "3", "--seed", "2", "--checkpoint", str(ckpt), "--out", str(out)]
+    argv = [
+        "prior",
+        "sample",
+        "--objects",
+        str(folder),
+        "--n",
+        "3",
+        "--seed",
+        "2",
+        "--checkpoint",
+        str(ckpt),
+        "--out",
+        str(out),
+    ]
     assert main(argv) == 0
     with np.load(out) as seeds:
         assert seeds["keypoints"].shape == (3, 21, 3) and seeds["wrist"].shape == (3, 4, 4)

@@ -37,7 +37,7 @@ def add_parser(subparsers) -> None:
     train.add_argument(
         "--mano", type=Path, help="MANO_RIGHT.pkl (or .npz with J_regressor), for grab: data"
     )
-    train.add_argument("--steps", type=int, default=None, help="optimizer steps (default: 6000)")
+    train.add_argument("--steps", type=int, default=None, help="optimizer steps (default: 12000)")
     train.add_argument("--threads", type=int, default=2, help="torch CPU threads (default: 2)")
     train.add_argument("--save-data", type=Path, help="also write the training set to this .npz")
     train.add_argument(
@@ -75,12 +75,19 @@ def add_parser(subparsers) -> None:
     ev.add_argument("--n", type=int, default=32, help="samples per object (default: 32)")
     ev.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
     ev.add_argument("--limit", type=int, help="only the first K objects of the set")
-    ev.add_argument("--seen-stride", type=int, default=1,
-                    help="score every K-th object of the seen classes (held-out ones: all; default: 1)")
+    ev.add_argument(
+        "--seen-stride",
+        type=int,
+        default=1,
+        help="score every K-th object of the seen classes (held-out ones: all; default: 1)",
+    )
     ev.add_argument("--out", type=Path, help="also write the full per-object result as JSON")
     ev.add_argument("--json", action="store_true", help="print JSON")
-    ev.add_argument("--write-card", action="store_true",
-                    help="add the summary to the checkpoint's JSON card (the .pt is not changed)")
+    ev.add_argument(
+        "--write-card",
+        action="store_true",
+        help="add the summary to the checkpoint's JSON card (the .pt is not changed)",
+    )
     ev.set_defaults(func=run_eval)
 
 
@@ -94,8 +101,12 @@ def _synthetic_options(p) -> None:
         help=f"synthetic pre-grasps per object (default: {DEFAULT_PER_OBJECT})",
     )
     p.add_argument("--seed", type=int, default=0, help="seed of data and training (default: 0)")
-    p.add_argument("--workers", type=int, default=2,
-                   help="processes that synthesise grasps (default: 2; the data do not depend on it)")
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=2,
+        help="processes that synthesise grasps (default: 2; the data do not depend on it)",
+    )
     p.add_argument(
         "--exclude-classes",
         default=",".join(DEFAULT_HELD_OUT_CLASSES),
@@ -166,6 +177,26 @@ def _resolve_data(args):
     )
 
 
+def _held_out_of(data, args) -> list[str]:
+    """Classes left out of a synthetic set: as recorded in the set, else as asked for now."""
+    if data.source != "synthetic":
+        return []
+    recorded = data.meta.get("excluded_classes")
+    return list(recorded) if recorded is not None else list(_classes(args.exclude_classes))
+
+
+def _data_command(data) -> str | None:
+    """The `sdx prior data` command that writes this synthetic set again (None for recorded data)."""
+    meta = data.meta
+    if data.source != "synthetic" or "object_set" not in meta:
+        return None
+    excluded = ",".join(meta["excluded_classes"]) or "''"
+    return (
+        f"sdx prior data --objects {meta['object_set']} --per-object {meta['per_object']} "
+        f"--seed {meta['seed']} --exclude-classes {excluded} --out data.npz"
+    )
+
+
 def run_train(args) -> int:
     import dataclasses
     import platform
@@ -203,10 +234,9 @@ def run_train(args) -> int:
             "classes": sorted(set(data.classes.values())),
             "sha256": data.digest(),
             "meta": data.meta,
-            "held_out_classes": list(_classes(args.exclude_classes))
-            if data.source == "synthetic"
-            else [],
+            "held_out_classes": _held_out_of(data, args),
         },
+        "data_command": _data_command(data),
         "prior_config": dataclasses.asdict(config),
         "train_config": dataclasses.asdict(train),
     }
@@ -291,7 +321,9 @@ def run_eval(args) -> int:
 
     entries = list(load_object_set(args.objects))[: args.limit]
     seen = [e for e in entries if e.cls not in held_out]
-    chosen = {e.id for e in seen[:: max(1, args.seen_stride)]} | {e.id for e in entries if e.cls in held_out}
+    chosen = {e.id for e in seen[:: max(1, args.seen_stride)]} | {
+        e.id for e in entries if e.cls in held_out
+    }
     objects = [e.load() for e in entries if e.id in chosen]
     result = evaluate_prior(prior, objects, held_out, n=args.n, seed=args.seed)
     result["object_set"] = args.objects
@@ -307,13 +339,16 @@ def run_eval(args) -> int:
         card_path = (args.checkpoint or DEFAULT_CHECKPOINT).with_suffix(".json")
         card = json.loads(card_path.read_text()) if card_path.is_file() else {}
         card["evaluation"] = {
-            "command": "sdx prior " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["prior"] else None,
+            "command": "sdx prior " + " ".join(sys.argv[2:])
+            if sys.argv[1:2] == ["prior"]
+            else None,
             **{k: v for k, v in result.items() if k != "objects"},
         }
         card_path.write_text(json.dumps(card, indent=2, sort_keys=True) + "\n")
     metrics = [
         ("keypoint_penetration_share", "{:.1%}"),
         ("tissue_penetration_share", "{:.1%}"),
+        ("below_table_share", "{:.1%}"),
         ("approach_error_deg_mean", "{:.1f}"),
         ("approach_within_30deg", "{:.1%}"),
         ("approach_coverage_deg_mean", "{:.1f}"),
@@ -340,6 +375,7 @@ def run_eval(args) -> int:
         "objects",
         "kp pen",
         "tissue pen",
+        "below table",
         "appr err°",
         "≤30°",
         "cover°",

@@ -6,7 +6,8 @@ of the same object (a seed the training data did not use):
 - keypoint penetration: share of samples with at least one keypoint inside the object (SDF < 0),
   and the mean of the deepest keypoint depth (mm) over those that penetrate;
 - tissue penetration: share of samples whose collision spheres (the hand's soft tissue) go more than
-  2 mm into the object;
+  2 mm into the object; below table: share whose tissue reaches more than 5 mm under z = 0, the
+  table the object stands on;
 - approach agreement: angle from each sample's approach to the closest proposal approach (mean,
   median, share within 30°), and coverage: angle from each proposal to the closest sample;
 - wrist agreement: distance from each sample's palm centre to the closest proposal's (mm);
@@ -103,6 +104,8 @@ def hand_scores(
         if bool(inside.any())
         else 0.0,
         "tissue_penetration_share": float((tissue < -0.002).float().mean()),
+        # The object stands on a table at z = 0: hands reaching more than 5 mm under it.
+        "below_table_share": float(((centres[..., 2] - radii).amin(1) < -0.005).float().mean()),
         "approach_error_deg_mean": float(nearest.mean()),
         "approach_error_deg_median": float(nearest.median()),
         "approach_within_30deg": float((nearest <= 30).float().mean()),

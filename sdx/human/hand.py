@@ -379,7 +379,10 @@ class HumanHand:
         start, end = keypoints[:, layout["start"]], keypoints[:, layout["end"]]
         along = start + (end - start) * layout["fraction"][None, :, None]
         # The distal end sphere sits one radius short of the tip keypoint, inside the pad.
-        inset = end - torch.nn.functional.normalize(end - start, dim=-1) * layout["radius"][None, :, None]
+        inset = (
+            end
+            - torch.nn.functional.normalize(end - start, dim=-1) * layout["radius"][None, :, None]
+        )
         fingers = torch.where(layout["tip_end"][None, :, None], inset, along)
         palm = layout["palm_weights"] @ keypoints[:, [0, 5, 17]]  # (B, 9, 3)
         centres = torch.cat([fingers, palm], dim=1)
@@ -410,7 +413,9 @@ class HumanHand:
                 "tip_end": torch.tensor(tip_end, device=device),
                 "radius": torch.tensor(radius, dtype=dtype, device=device),
                 "palm_weights": torch.tensor(weights, dtype=dtype, device=device),
-                "all_radii": torch.tensor(radius + [PALM_RADIUS] * len(weights), dtype=dtype, device=device),
+                "all_radii": torch.tensor(
+                    radius + [PALM_RADIUS] * len(weights), dtype=dtype, device=device
+                ),
                 "owner": torch.tensor(owner + [5] * len(weights), device=device),
             }
         return self._cache[key]

@@ -23,6 +23,7 @@ initial noise, drawn from a generator seeded by (seed, object id), so a seed giv
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import json
 import math
@@ -76,7 +77,7 @@ class PriorConfig:
 class TrainConfig:
     """How `train_prior` optimises (saved in the checkpoint card)."""
 
-    steps: int = 4000
+    steps: int = 12000
     """Optimizer steps."""
     objects_per_batch: int = 32
     """Objects per batch (the encoder runs once per object)."""
@@ -360,7 +361,15 @@ def _sha256(path: Path) -> str:
 
 
 def load_default_prior() -> PriorModel:
-    """The prior shipped with sdx (trained on the synthetic source; see its JSON card)."""
+    """The prior shipped with sdx (trained on the synthetic source; see its JSON card).
+
+    Read once per process: sampling never changes the model, so callers share one instance.
+    """
+    return _default_prior()
+
+
+@functools.lru_cache(maxsize=1)
+def _default_prior() -> PriorModel:
     if not DEFAULT_CHECKPOINT.is_file():
         raise UserError(
             f"the shipped prior checkpoint {DEFAULT_CHECKPOINT} is missing; reinstall sdx or train one with `sdx prior train`."

@@ -93,6 +93,11 @@ class SyntheticConfig:
     """A collision sphere within this distance (m) of the surface is in contact."""
     penetration_tolerance: float = 0.002
     """Deepest soft-tissue overlap (m) with the object accepted at the contact keyframe."""
+    table_height: float | None = 0.0
+    """Height (m, object frame) of the table the object stands on; no part of the hand may go below
+    it by more than `table_tolerance` (sdx objects rest on z = 0). None: no table."""
+    table_tolerance: float = 0.005
+    """How far (m) finger pads may press into the table plane (soft tissue flattens on a table)."""
     settle_steps: int = 25
     """Adam steps that settle the required digits onto the surface after closing (0: none)."""
     oversample: int = 4
@@ -418,9 +423,13 @@ class _RuleProposer:
             u, v = _perpendicular_basis(axis)
             phi = rng.uniform(0, 2 * math.pi, n)
             inward = -(np.outer(np.cos(phi), u) + np.outer(np.sin(phi), v))
-            if region == "long_wrap":
-                # A lying object is not approached from below: flip upward-pointing approaches.
-                inward = np.where((inward @ up)[:, None] > 0.3, -inward, inward)
+            if region == "long_wrap" and abs(float(axis @ up)) < 0.7:
+                # A lying object is taken from above (the table is below it): the approach tilts at
+                # most 60° from straight down, in the plane across the long axis.
+                across = np.cross(axis, up)
+                across /= np.linalg.norm(across)
+                tilt = rng.uniform(-math.radians(60), math.radians(60), n)
+                inward = np.outer(np.cos(tilt), -up) + np.outer(np.sin(tilt), across)
             target, approach = on_axis, inward
             sign = rng.choice([-1.0, 1.0], n) if region == "long_wrap" else np.ones(n)
             fingers = (
@@ -508,11 +517,7 @@ _GRASP_FINGERS = {
 
 
 _THUMB_PATH_OFFSETS = torch.tensor(
-    [
-        [math.radians(a), math.radians(f), 0.0, 0.0]
-        for a in (-25, 0, 25)
-        for f in (-15, 0, 15)
-    ]
+    [[math.radians(a), math.radians(f), 0.0, 0.0] for a in (-25, 0, 25) for f in (-15, 0, 15)]
 )
 """Offsets (rad) of the thumb's CMC abduction and flexion targets tried when closing the thumb."""
 
@@ -626,7 +631,9 @@ def synthesize_pregrasps(
     rules = rules_for(obj.cls, geo.half_extents)
     rng = _seed_for(obj.id, seed)
     quotas = _rule_quotas([r.weight for r in rules], n)
-    choice = np.concatenate([np.full(q * config.oversample, k) for k, q in enumerate(quotas)]).astype(int)
+    choice = np.concatenate(
+        [np.full(q * config.oversample, k) for k, q in enumerate(quotas)]
+    ).astype(int)
     count = len(choice)
     proposer = _RuleProposer(geo, points, config)
     targets, approaches, fingers = np.zeros((count, 3)), np.zeros((count, 3)), np.zeros((count, 3))
@@ -665,6 +672,7 @@ def synthesize_pregrasps(
     centres, radii, _ = hand.collision_spheres(pre_keypoints)
     clearance = (_object_distance(obj, centres) - radii).amin(dim=1)
     valid = valid & (clearance >= -config.penetration_tolerance)
+    valid = valid & _above_table(centres, radii, config)
     valid = valid & hand.plausibility(pre_angles, pre_keypoints).plausible
 
     # Each rule fills its share of the n grasps with its first valid candidates; shares a rule
@@ -853,7 +861,18 @@ def _place_hands(
             ok &= bool(opposed[i])
         valid[i] &= ok
     valid &= final_gap.amin(-1) >= -config.penetration_tolerance
+    valid &= _above_table(centres, radii, config)
     return {"wrist": wrist, "angles": final, "valid": valid, "contacts": in_contact}
+
+
+def _above_table(
+    centres: torch.Tensor, radii: torch.Tensor, config: SyntheticConfig
+) -> torch.Tensor:
+    """centres (B, S, 3), radii (S,) -> (B,) True where no sphere dips below the table plane."""
+    if config.table_height is None:
+        return torch.ones(centres.shape[0], dtype=torch.bool)
+    lowest = (centres[..., 2] - radii).amin(dim=1)
+    return lowest >= config.table_height - config.table_tolerance
 
 
 __all__ = [

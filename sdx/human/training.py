@@ -6,7 +6,7 @@ normals. It is built from the synthetic source (`synthetic_set`) or from recorde
 (`recorded_set`: GRAB sequences, ContactPose grasps), and saved as one .npz.
 
     >>> data = synthetic_set("sdx-312", per_object=48, seed=0, exclude_classes=("camera",))
-    >>> model, report = train_prior(data, PriorConfig(), TrainConfig(steps=6000))
+    >>> model, report = train_prior(data, PriorConfig(), TrainConfig(steps=12000))
     >>> model.save("human_prior.pt")
 """
 
@@ -122,7 +122,9 @@ class PregraspSet:
                     wrist=torch.from_numpy(data["wrist"]),
                     angles=torch.from_numpy(data["angles"]),
                     keypoints=torch.from_numpy(data["keypoints"]),
-                    clouds={i: torch.from_numpy(c) for i, c in zip(ids, data["clouds"], strict=True)},
+                    clouds={
+                        i: torch.from_numpy(c) for i, c in zip(ids, data["clouds"], strict=True)
+                    },
                     classes={i: str(c) for i, c in zip(ids, data["cloud_classes"], strict=True)},
                     labels={
                         k[6:]: [str(v) for v in data[k]]
@@ -155,7 +157,9 @@ def cloud_of(points: torch.Tensor, normals: torch.Tensor, seed: int = 0) -> torc
     return torch.cat([points[index].float(), normals[index].float()], dim=-1)
 
 
-def _object_grasps(obj: Any, per_object: int, seed: int, config: SyntheticConfig, hand: HumanHand) -> dict:
+def _object_grasps(
+    obj: Any, per_object: int, seed: int, config: SyntheticConfig, hand: HumanHand
+) -> dict:
     """Synthetic pre-grasps of one object as plain tensors and lists (what a worker sends back)."""
     grasps = synthesize_pregrasps(obj, per_object, seed=seed, config=config, hand=hand)
     return {
