@@ -21,7 +21,7 @@ import numpy as np
 import torch
 
 from sdx.errors import UserError
-from sdx.grasp import GraspBatch
+from sdx.grasp import GraspBatch, baseline_keyframes
 from sdx.transforms import homogeneous, rotation_exp, rotation_log
 
 MULTIDEX_NAMES = {"ezgripper": "ezgripper", "barrett": "barrett", "robotiq3f": "robotiq_3finger",
@@ -133,8 +133,7 @@ def import_multidex(folder: Path, hand_name: str, out: Path, objects: str | None
         g = torch.as_tensor(np.stack(q_global))
         wrist = homogeneous(rotation_exp(g[:, 3:6]), g[:, :3])
         joints = torch.as_tensor(np.stack(q_joint))
-        pre = torch.clamp(0.9 * joints, hand.lower, hand.upper)
-        squeeze = torch.clamp(1.1 * joints, hand.lower, hand.upper)
+        pre, squeeze = baseline_keyframes(joints, hand.lower, hand.upper)
         batch = GraspBatch(hand.name, object_dir.name, "imported", tuple(hand.joint_names), wrist, joints,
                            wrist.clone(), pre, squeeze, meta={"source": str(object_dir)})
         written.append(store.write_result(batch))

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import torch
 
-from sdx.bench.tables import builtin_tables, build_table, funnel_values, load_table_spec
+from sdx.bench.tables import build_table, builtin_tables, funnel_values, load_table_spec
 from sdx.errors import ConfigError
 from sdx.grasp import GraspBatch
 
@@ -43,13 +43,13 @@ def test_main_table_values_and_paper_columns():
                         missing={"ultradexgrasp": "not implemented"})
     row = {r[0]: r for r in table.rows}
     h = table.headers
-    bodex = dict(zip(h, row["bodex"]))
+    bodex = dict(zip(h, row["bodex"], strict=True))
     assert bodex["Pen. mm"] == "2.00" and bodex["FC"] == "75.0%" and bodex["Bench success"] == "50.0%"
     assert bodex["IK/lift"] == "25.0%" and bodex["Objects solved"] == "50.0%"
     # Paper values stay in their own labelled columns.
     assert bodex["Pen. mm (paper)"] == "1.40" and bodex["IK/lift (paper)"] == "45.7%"
-    assert dict(zip(h, row["ultradexgrasp"]))["FC"] == "not implemented"
-    assert dict(zip(h, row["dexgraspnet"]))["FC"] == "not run"
+    assert dict(zip(h, row["ultradexgrasp"], strict=True))["FC"] == "not implemented"
+    assert dict(zip(h, row["dexgraspnet"], strict=True))["FC"] == "not run"
     assert "{" not in table.caption and "mu = 0.5" in table.caption and "SynManDex" in table.caption
 
 
@@ -76,7 +76,7 @@ def test_funnel_counts_among_grounded():
     assert values["lift_admitted_count"] == 1 and values["lift_admitted"] == pytest.approx(1 / 3)
     table = build_table(builtin_tables()["funnel"], {"synmandex": [batch("synmandex", "a", fc_success=[1, 1, 1, 0],
                         a_ik=[1, 1, 0, 1], admitted=[1, 0, 0, 0])]}, {})
-    synmandex = dict(zip(table.headers, table.rows[0]))
+    synmandex = dict(zip(table.headers, table.rows[0], strict=True))
     assert synmandex["IK-valid"] == "2 (66.7%)" and synmandex["IK-valid (paper)"] == "82.3%"
 
 

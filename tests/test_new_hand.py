@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+
 import tomllib
 
 from sdx.cli import main

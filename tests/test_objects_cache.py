@@ -93,3 +93,29 @@ def test_prepare_all_in_worker_processes_matches_one_process(tmp_path, monkeypat
     # The workers filled the shared cache: preparing here now reads what they built.
     again = objects.prepare_all(workers=1)
     assert [r.get("built_seconds") for r in again] == [r.get("built_seconds") for r in records]
+
+
+def test_shipped_convex_parts_cover_sdx_25_and_come_first(tmp_path, monkeypatch):
+    import types
+
+    import coacd
+
+    from sdx.objects.cache import shipped_entry_path
+    from sdx.objects.grasp_object import _convex_decomposition, convex_key, convex_settings, normalize_source
+
+    monkeypatch.setenv("SDX_CACHE", str(tmp_path))  # an empty user cache
+    hashes = {}
+    for entry in load_object_set("sdx-25"):
+        mesh, _ = entry.reader()
+        hashes[entry.id] = normalize_source(mesh, entry.id, entry.scale).content_hash
+        key = convex_key(convex_settings(hashes[entry.id]))
+        assert read_entry(shipped_entry_path("convex", key)) is not None, (
+            f"no shipped convex parts for {entry.id}; run `python -m sdx.objects.ship`")
+
+    def no_coacd(*args, **kwargs):
+        raise AssertionError("CoACD ran although the parts ship")
+
+    monkeypatch.setattr(coacd, "run_coacd", no_coacd)
+    parts, seconds = _convex_decomposition(types.SimpleNamespace(content_hash=hashes["ycb-025_mug"]), 0.05, -1, 0)
+    assert len(parts) > 10 and all(p.is_convex for p in parts) and seconds > 0
+    assert not any(tmp_path.rglob("*.sdx"))  # nothing was written to the user cache

@@ -11,7 +11,7 @@ import trimesh
 
 from sdx.errors import ConfigError, UserError
 from sdx.generation import synthesize
-from sdx.generation.anneal import DEXGRASPNET_HULL, anneal, object_in_hand
+from sdx.generation.anneal import DEXGRASPNET_HULL, anneal
 from sdx.generation.bilevel import (
     BODEX_HULL,
     BatchedLBFGS,
@@ -24,7 +24,7 @@ from sdx.generation.bilevel import (
 )
 from sdx.generation.seeds import hull_seeds
 from sdx.generation.template import hand_templates, template_fit, template_seeds
-from sdx.generation.terms import object_in_hand as dense_object_in_hand
+from sdx.generation.terms import object_in_hand
 from sdx.hands import load_hand
 from sdx.hands.config import load_hand_config
 from sdx.hands.model import Hand
@@ -61,6 +61,12 @@ def xhand():
 @pytest.fixture(scope="module")
 def ball():
     return Ball(0.04)
+
+
+def dense_object_in_hand(hand, state, object_points):
+    """The plain definition the fast term must match: Σ over samples of relu(−min_k (‖p − c_k‖ − r_k))."""
+    gap = torch.cdist(object_points[None].expand(state.batch_size, -1, -1), state.sphere_centers) - hand.sphere_radii
+    return torch.relu(-gap.min(dim=-1).values).sum(-1)
 
 
 def test_object_in_hand_matches_the_dense_term(xhand, ball):

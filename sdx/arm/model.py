@@ -21,8 +21,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from sdx.transforms import axis_angle_matrix, pose_matrix
 from sdx.errors import ConfigError
+from sdx.transforms import axis_angle_matrix, pose_matrix
 
 UR5E_URDF = Path(str(resources.files("sdx.arm") / "ur5e.urdf"))
 """Path of the UR5e URDF shipped with sdx."""

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sdx.transforms import pose_matrix
 from sdx.errors import ConfigError
+from sdx.transforms import pose_matrix
 
 
 @dataclass(frozen=True)

@@ -49,15 +49,8 @@ def human_likeness(hand, obj, batch, config) -> None:
     batch.set_record("human_likeness", scores.detach().cpu().numpy())
 
 
-def keyframes_of(batch):
-    from sdx.simulation import GraspKeyframes
-
-    wrist = torch.stack([batch.pregrasp_wrist, batch.grasp_wrist, batch.grasp_wrist], 1)
-    joints = torch.stack([batch.pregrasp_joints, batch.grasp_joints, batch.squeeze_joints], 1)
-    return GraspKeyframes(wrist=wrist.double().numpy(), joints=joints.double().numpy())
-
-
 def _disturbance(hand, obj, batch, simulator: str, protocol: str, record: str) -> None:
+    from sdx.admission import keyframes_of
     from sdx.simulation import SimHand, SimObject, load_simulator
 
     sim = load_simulator(simulator)

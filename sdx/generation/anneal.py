@@ -98,43 +98,6 @@ def object_centre(obj) -> torch.Tensor:
     return torch.as_tensor(np.asarray(centre), dtype=obj.surface_points.dtype)
 
 
-def smooth_hinge(x: torch.Tensor, width: float) -> torch.Tensor:
-    """0 for x ≤ 0, x²/(2·width) up to `width`, then x − width/2: a hinge whose slope rises
-    continuously, so gradient methods see a constraint coming (cuRobo's activation distance)."""
-    if width <= 0:
-        return torch.relu(x)
-    x = torch.relu(x)
-    return torch.where(x < width, x * x / (2 * width), x - width / 2)
-
-
-def object_in_hand(
-    hand, state, object_points: torch.Tensor, smoothing: float = 0.0
-) -> torch.Tensor:
-    """(B,) the same value and gradient as `terms.object_in_hand` (Σ over object samples (M, 3)
-    of their depth inside the nearest-surface collision sphere, m), 3–4× faster on CPU; with
-    `smoothing` (m) > 0 each depth goes through `smooth_hinge`.
-
-    The min over spheres has a gradient only through its arg-min, so the distance table is
-    built without autograd and only the penetrating (sample, nearest sphere) pairs are
-    recomputed with it.
-    """
-    centres = state.sphere_centers
-    radii = hand.sphere_radii
-    points = object_points.to(centres.dtype)
-    with torch.no_grad():
-        # (B, K, M): a min over the strided sphere axis is far faster on CPU than an arg-min over
-        # a short contiguous one, and only penetrating samples need their arg-min at all.
-        table = torch.cdist(centres.detach(), points[None].expand(centres.shape[0], -1, -1)).sub_(
-            radii[:, None]
-        )
-        batch, sample = (table.amin(dim=1) < 0).nonzero(as_tuple=True)
-        sphere = table[batch, :, sample].argmin(dim=-1)
-    gap = (points[sample] - centres[batch, sphere]).norm(dim=-1) - radii[sphere]
-    return torch.zeros(centres.shape[0], dtype=centres.dtype).index_add(
-        0, batch, smooth_hinge(-gap, smoothing)
-    )
-
-
 def _config(config: AnnealConfig | None, params: dict) -> AnnealConfig:
     if config is not None:
         return config
@@ -175,7 +138,7 @@ def dexgraspnet_energy_terms(
     parts = {
         "fc": force_closure_energy(contacts - centre.to(contacts), normals),
         "distance": distance.abs().sum(-1),
-        "penetration": object_in_hand(hand, state, object_points),
+        "penetration": terms.object_in_hand(hand, state, object_points),
         "self_penetration": terms.self_collision(hand, state),
         "joints": joint_limit_energy(actuated, hand.actuated_lower, hand.actuated_upper),
     }

@@ -38,9 +38,10 @@ import numpy as np
 import torch
 
 from sdx.errors import UserError
-from sdx.generation.anneal import object_centre, object_in_hand, smooth_hinge
+from sdx.generation.anneal import object_centre
 from sdx.generation.refined import Refined
 from sdx.generation.seeds import Seeds
+from sdx.generation.terms import object_in_hand, smooth_hinge
 from sdx.transforms import homogeneous, matrix_from_6d, matrix_to_6d
 
 BODEX_HULL = {

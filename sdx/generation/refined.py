@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import torch
 
-from sdx.grasp import PREGRASP_SCALE, SQUEEZE_SCALE
+from sdx.grasp import baseline_keyframes
 
 
 @dataclass
@@ -29,12 +29,5 @@ class Refined:
         cls, hand, wrist: torch.Tensor, actuated: torch.Tensor, records=None
     ) -> Refined:
         """Keyframes by the baseline rule for methods that make no pregrasp or squeeze (DESIGN.md §4)."""
-        joints = hand.joints_from_actuated(actuated)
-        return cls(
-            wrist,
-            actuated,
-            wrist.clone(),
-            torch.clamp(PREGRASP_SCALE * joints, hand.lower, hand.upper),
-            torch.clamp(SQUEEZE_SCALE * joints, hand.lower, hand.upper),
-            records or {},
-        )
+        pregrasp, squeeze = baseline_keyframes(hand.joints_from_actuated(actuated), hand.lower, hand.upper)
+        return cls(wrist, actuated, wrist.clone(), pregrasp, squeeze, records or {})

@@ -33,10 +33,10 @@ import numpy as np
 import torch
 
 from sdx.errors import ConfigError, UserError
-from sdx.generation.anneal import object_in_hand, smooth_hinge
 from sdx.generation.keyframes import SQUEEZE_GAIN
 from sdx.generation.refined import Refined
 from sdx.generation.seeds import Seeds, aim_wrist
+from sdx.generation.terms import object_in_hand, smooth_hinge
 from sdx.transforms import homogeneous, matrix_from_6d, matrix_to_6d
 
 TEMPLATE_KEYS = {"description", "joints", "contacts"}

@@ -16,16 +16,40 @@ def hand_in_object(hand, state, obj) -> torch.Tensor:
     return torch.relu(hand.sphere_radii - d).sum(-1)
 
 
-def object_in_hand(hand, state, object_points: torch.Tensor) -> torch.Tensor:
-    """(B,) Σ over object surface samples (M, 3) of their depth inside the hand's collision spheres (m)."""
-    gap = (
-        torch.cdist(
-            object_points.to(state.sphere_centers.dtype)[None].expand(state.batch_size, -1, -1),
-            state.sphere_centers,
+def smooth_hinge(x: torch.Tensor, width: float) -> torch.Tensor:
+    """0 for x ≤ 0, x²/(2·width) up to `width`, then x − width/2: a hinge whose slope rises
+    continuously, so gradient methods see a constraint coming (cuRobo's activation distance)."""
+    if width <= 0:
+        return torch.relu(x)
+    x = torch.relu(x)
+    return torch.where(x < width, x * x / (2 * width), x - width / 2)
+
+
+def object_in_hand(
+    hand, state, object_points: torch.Tensor, smoothing: float = 0.0
+) -> torch.Tensor:
+    """(B,) Σ over object surface samples (M, 3) of their depth inside the nearest-surface
+    collision sphere (m); with `smoothing` (m) > 0 each depth goes through `smooth_hinge`.
+
+    The min over spheres has a gradient only through its arg-min, so the distance table is
+    built without autograd and only the penetrating (sample, nearest sphere) pairs are
+    recomputed with it.
+    """
+    centres = state.sphere_centers
+    radii = hand.sphere_radii
+    points = object_points.to(centres.dtype)
+    with torch.no_grad():
+        # (B, K, M): a min over the strided sphere axis is far faster on CPU than an arg-min over
+        # a short contiguous one, and only penetrating samples need their arg-min at all.
+        table = torch.cdist(centres.detach(), points[None].expand(centres.shape[0], -1, -1)).sub_(
+            radii[:, None]
         )
-        - hand.sphere_radii
-    )  # (B, M, K)
-    return torch.relu(-gap.min(dim=-1).values).sum(-1)
+        batch, sample = (table.amin(dim=1) < 0).nonzero(as_tuple=True)
+        sphere = table[batch, :, sample].argmin(dim=-1)
+    gap = (points[sample] - centres[batch, sphere]).norm(dim=-1) - radii[sphere]
+    return torch.zeros(centres.shape[0], dtype=centres.dtype).index_add(
+        0, batch, smooth_hinge(-gap, smoothing)
+    )
 
 
 def self_collision(hand, state) -> torch.Tensor:
@@ -40,18 +64,6 @@ def contact_distance(points: torch.Tensor, obj, mask: torch.Tensor | None = None
     d, _ = obj.sdf(points)
     d = d.abs()
     return (d if mask is None else d * mask).sum(-1)
-
-
-def net_wrench_energy(
-    points: torch.Tensor, normals: torch.Tensor, mask: torch.Tensor | None = None
-) -> torch.Tensor:
-    """(B,) DexGraspNet's E_fc = ‖nᵀG‖²: the squared net wrench of unit forces along the inward
-    object normals at the contacts, G_i = [I₃; [p_i]×] (points (B, K, 3) relative to the object
-    origin, outward normals (B, K, 3))."""
-    forces = -normals if mask is None else -normals * mask[..., None]
-    torque = torch.linalg.cross(points, forces, dim=-1)
-    wrench = torch.cat([forces.sum(1), torque.sum(1)], dim=-1)
-    return (wrench * wrench).sum(-1)
 
 
 def joint_limit_violation(
@@ -79,7 +91,7 @@ def balanced_wrench_energy(
     from the contacts' centroid).
 
     Zero when some positively weighted set of frictionless contact forces balances, e.g. two
-    antipodal contacts; unlike `net_wrench_energy` it does not ask every contact to push equally.
+    antipodal contacts; unlike DexGraspNet's ‖nᵀG‖² it does not ask every contact to push equally.
     λ* is found by projected gradient and held fixed for differentiation (envelope theorem).
     """
     centroid = points.mean(1, keepdim=True)

@@ -80,7 +80,7 @@ def check_hand(name_or_path: str, seed: int = 0) -> HandReport:
 def _check_limits(hand, report: HandReport) -> None:
     bad = [
         f"{name} [{lo:.3f}, {hi:.3f}]"
-        for name, lo, hi in zip(hand.joint_names, hand.lower.tolist(), hand.upper.tolist())
+        for name, lo, hi in zip(hand.joint_names, hand.lower.tolist(), hand.upper.tolist(), strict=True)
         if not (hi - lo > 1e-6 and hi - lo <= 2 * math.pi + 1e-6)
     ]
     report.add(
@@ -109,7 +109,7 @@ def _check_coupling_range(hand, report: HandReport, seed: int) -> None:
     corners = torch.stack([hand.actuated_lower, hand.actuated_upper])
     q = hand.joints_from_actuated(torch.cat([z, corners]))
     out = ((q < hand.lower - 1e-6) | (q > hand.upper + 1e-6)).any(dim=0)
-    names = [n for n, o in zip(hand.joint_names, out.tolist()) if o]
+    names = [n for n, o in zip(hand.joint_names, out.tolist(), strict=True) if o]
     report.add(
         "coupling within limits",
         not names,

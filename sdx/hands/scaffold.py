@@ -183,7 +183,7 @@ def draft_hand_yaml(name: str, urdf_file: str, urdf) -> tuple[str, int]:
     finger_lines = "\n".join(
         f"  {HUMAN_FINGERS[i]}: [{', '.join(c)}]" for i, c in enumerate(chains)
     )
-    closed = ", ".join(f"{n}: {v:.3f}" for n, v in zip(names, closing))
+    closed = ", ".join(f"{n}: {v:.3f}" for n, v in zip(names, closing, strict=True))
     geometry_links = [p.link for p in urdf.primitives]
     contact_links = list(dict.fromkeys(geometry_links))
     text = f"""# {name}: drafted by `sdx hands new` from {urdf_file}. Confirm every line marked `# check`.

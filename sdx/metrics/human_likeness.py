@@ -39,7 +39,7 @@ def _curls(keypoints: torch.Tensor, names: list[str]) -> dict[str, torch.Tensor]
     out = {}
     for finger, chain in CHAINS.items():
         present = [names.index(k) for k in chain if k in names]
-        if len(present) < 2 or not chain[-1] in names:
+        if len(present) < 2 or chain[-1] not in names:
             continue
         pts = keypoints[:, present]
         length = (pts[:, 1:] - pts[:, :-1]).norm(dim=-1).sum(-1).clamp(min=1e-6)

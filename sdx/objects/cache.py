@@ -7,6 +7,10 @@ corrupt entry gets None and rebuilds; nothing unverified is ever returned. Write
 temporary file in the same folder and are renamed into place, so a killed writer leaves no
 half entry behind.
 
+Entries sdx ships (`sdx/objects/prepared/<kind>/`, written by `python -m sdx.objects.ship`) are
+read before the user cache: CoACD's convex parts of `sdx-25`, which take ~10 minutes to compute,
+so a fresh install runs the quick bench without them and every machine simulates the same parts.
+
 Example:
     path = entry_path("prep", key)
     hit = read_entry(path)            # None, or (arrays, meta)
@@ -40,10 +44,24 @@ def entry_path(kind: str, key: str) -> Path:
     return cache_root() / "objects" / kind / key[:2] / f"{key}.sdx"
 
 
-def write_entry(path: Path, arrays: dict[str, np.ndarray], meta: dict) -> None:
-    """Store arrays and JSON-able metadata at `path`, atomically."""
+SHIPPED_ROOT = Path(__file__).parent / "prepared"
+"""Read-only entries that come with the package, in the same format."""
+
+
+def shipped_entry_path(kind: str, key: str) -> Path:
+    """Where a shipped entry of one kind and key lives."""
+    return SHIPPED_ROOT / kind / f"{key}.sdx"
+
+
+def read_prepared(kind: str, key: str) -> tuple[dict[str, np.ndarray], dict] | None:
+    """The entry of one kind and key from the shipped entries, else from the user cache, else None."""
+    return read_entry(shipped_entry_path(kind, key)) or read_entry(entry_path(kind, key))
+
+
+def write_entry(path: Path, arrays: dict[str, np.ndarray], meta: dict, compress: bool = False) -> None:
+    """Store arrays and JSON-able metadata at `path`, atomically (`compress`: deflate the payload)."""
     buffer = io.BytesIO()
-    np.savez(buffer, **arrays)
+    (np.savez_compressed if compress else np.savez)(buffer, **arrays)
     payload = buffer.getvalue()
     header = {
         "format": _FORMAT,

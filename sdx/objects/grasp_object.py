@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import trimesh
 
-from sdx.objects.cache import entry_path, read_entry, write_entry
+from sdx.objects.cache import entry_path, read_entry, read_prepared, write_entry
 from sdx.objects.meshes import check_finite, make_watertight, to_metres
 from sdx.objects.sampling import sample_surface_even
 from sdx.objects.sdf_grid import SDFGrid, SDFGridConfig, build_sdf_grid
@@ -167,20 +167,24 @@ class GraspObject:
         return self._convex[(float(threshold), int(max_convex_hulls), int(seed))][1]
 
 
+def convex_settings(content_hash: str, threshold: float = 0.05, max_convex_hulls: int = -1, seed: int = 0) -> dict:
+    """What a convex decomposition depends on (its cache key is `convex_key` of this)."""
+    return {"version": PREP_VERSION, "hash": content_hash, "threshold": float(threshold),
+            "max_convex_hulls": int(max_convex_hulls), "seed": int(seed)}
+
+
+def convex_key(settings: dict) -> str:
+    """Cache key of a convex decomposition."""
+    return hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()
+
+
 def _convex_decomposition(
     obj: GraspObject, threshold: float, max_convex_hulls: int, seed: int
 ) -> tuple[list[trimesh.Trimesh], float]:
-    """Run (or read back) CoACD for one object; returns (parts, seconds CoACD took)."""
-    settings = {
-        "version": PREP_VERSION,
-        "hash": obj.content_hash,
-        "threshold": threshold,
-        "max_convex_hulls": max_convex_hulls,
-        "seed": seed,
-    }
-    key = hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()
-    path = entry_path("convex", key)
-    hit = read_entry(path)
+    """Run (or read back, shipped or cached) CoACD for one object; returns (parts, seconds CoACD took)."""
+    settings = convex_settings(obj.content_hash, threshold, max_convex_hulls, seed)
+    key = convex_key(settings)
+    hit = read_prepared("convex", key)
     if hit is not None:
         arrays, meta = hit
         vertex_split = np.cumsum(arrays["vertex_counts"])[:-1]
@@ -207,7 +211,7 @@ def _convex_decomposition(
     seconds = time.perf_counter() - start
     parts = [trimesh.Trimesh(np.asarray(v), np.asarray(f), process=False) for v, f in result]
     write_entry(
-        path,
+        entry_path("convex", key),
         {
             "vertices": np.concatenate([p.vertices for p in parts]),
             "faces": np.concatenate([p.faces for p in parts]),

@@ -195,15 +195,16 @@ class GraspKeyframes:
     ) -> GraspKeyframes:
         """Keyframes from grasp poses wrist (B, 4, 4) and joints (B, dof).
 
-        Methods without pregrasp or squeeze get DESIGN.md section 4's rule: pregrasp = 0.9 x joints,
-        squeeze = 1.1 x joints, clamped into [lower, upper]; the wrist stays at the grasp pose.
+        Methods without pregrasp or squeeze get `sdx.grasp.baseline_keyframes` (DESIGN.md §4);
+        the wrist stays at the grasp pose.
         """
+        from sdx.grasp import baseline_keyframes
+
         wrist = np.asarray(wrist, dtype=float)
         joints = np.asarray(joints, dtype=float)
-        if pregrasp is None:
-            pregrasp = np.clip(0.9 * joints, lower, upper)
-        if squeeze is None:
-            squeeze = np.clip(1.1 * joints, lower, upper)
+        rule_pregrasp, rule_squeeze = baseline_keyframes(joints, lower, upper)
+        pregrasp = rule_pregrasp if pregrasp is None else pregrasp
+        squeeze = rule_squeeze if squeeze is None else squeeze
         return cls(
             wrist=np.repeat(wrist[:, None], 3, axis=1),
             joints=np.stack([np.asarray(pregrasp, float), joints, np.asarray(squeeze, float)], 1),

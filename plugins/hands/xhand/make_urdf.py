@@ -38,8 +38,8 @@ MASS = {"hand": 0.539, "thumb_bend": 0.0115, "thumb_rota1": 0.132, "thumb_rota2"
 
 def capsule(start, end, radius):
     """A capsule between two points on a link axis as cylinder + two spheres: [(kind, xyz, rpy, size)]."""
-    centre = tuple((a + b) / 2 for a, b in zip(start, end))
-    length = sum((a - b) ** 2 for a, b in zip(start, end)) ** 0.5
+    centre = tuple((a + b) / 2 for a, b in zip(start, end, strict=True))
+    length = sum((a - b) ** 2 for a, b in zip(start, end, strict=True)) ** 0.5
     # Cylinders are along z; a capsule along x needs a quarter turn about y.
     rpy = (0, 1.5707963267948966, 0) if abs(end[0] - start[0]) > 1e-9 else (0, 0, 0)
     return [("cylinder", centre, rpy, (radius, length)), ("sphere", start, (0, 0, 0), (radius,)),

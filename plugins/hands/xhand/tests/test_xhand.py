@@ -63,12 +63,12 @@ def test_left_hand_mirrors_the_right():
     assert [n.removeprefix("right_") for n in right.joint_names] == [n.removeprefix("left_") for n in left.joint_names]
     g = torch.Generator().manual_seed(3)
     z = right.actuated_lower + torch.rand(8, 12, generator=g, dtype=F64) * (right.actuated_upper - right.actuated_lower)
-    r, l = right.forward_kinematics(z), left.forward_kinematics(z)
+    r, mirrored = right.forward_kinematics(z), left.forward_kinematics(z)
     mirror = torch.tensor([1.0, -1.0, 1.0], dtype=F64)
     for name, pose in r.link_poses.items():
-        assert torch.allclose(l.link_poses[name.replace("right_", "left_")][:, :3, 3], pose[:, :3, 3] * mirror,
+        assert torch.allclose(mirrored.link_poses[name.replace("right_", "left_")][:, :3, 3], pose[:, :3, 3] * mirror,
                               atol=1e-12), name
-    assert torch.allclose(l.keypoints, r.keypoints * mirror, atol=1e-12)
+    assert torch.allclose(mirrored.keypoints, r.keypoints * mirror, atol=1e-12)
 
 
 def test_urdfs_are_up_to_date_with_make_urdf():
