@@ -7,8 +7,9 @@ Every metric runs on the same synthetic batch: contacts spread over a 5 cm spher
 normals jittered by N(0, 0.3^2) per component (about 70 % of the grasps are in force closure,
 so both the closure and the no-closure paths of Q1 are exercised), hand samples on spheres
 around the contacts, an analytic sphere SDF for the object. Exact Q1 and the six-force QP are
-timed separately; the batched QP (proxsuite BatchQP + solve_in_parallel) is compared with a
-plain per-grasp qpsolvers loop in the same run. Reported: best wall-clock time of `repeats`
+timed separately; both batched QP solvers (sdx's lockstep active-set NNLS, the default, and
+proxsuite's BatchQP + solve_in_parallel) are compared with a plain per-grasp qpsolvers loop in
+the same run. Reported: best wall-clock time of `repeats`
 runs, and the process CPU time of that run (on a shared machine wall time also counts other
 people's load).
 """
@@ -85,6 +86,7 @@ def main() -> None:
     batch = args.batch
     wrenches, valid = primitive_wrenches(data["points"], data["normals"])
     settings = QPSettings(threads=args.threads)
+    proxsuite_settings = QPSettings(solver="proxsuite", threads=args.threads)
     points_t = torch.tensor(data["points"])
     normals_t = torch.tensor(data["normals"])
     hand_t = torch.tensor(data["hand_points"])
@@ -110,16 +112,21 @@ def main() -> None:
         *timed(lambda: q1_qhull(data["points"][:subset], data["normals"][:subset]), 1), f"first {subset}")
     # Batched and loop runs alternate, so both see the same share of a busy machine.
     loop_batch = args.loop_batch or batch
-    batched_times, loop_times = [], []
+    batched_times, proxsuite_times, loop_times = [], [], []
     for _ in range(args.repeats):
         batched_times.append(timed(lambda: qp_residual_from_wrenches(wrenches, valid, settings=settings), 1))
+        proxsuite_times.append(timed(lambda: qp_residual_from_wrenches(wrenches, valid,
+                                                                       settings=proxsuite_settings), 1))
         loop_times.append(timed(lambda: qp_residual_loop(wrenches[:loop_batch], valid[:loop_batch],
                                                          settings=settings), 1))
-    qp_rate = add("QP six forces, batched (proxsuite)", batch, *min(batched_times),
-                  f"{6 * batch} QPs, threads={args.threads or os.cpu_count()}")
+    qp_rate = add("QP six forces, batched (active-set NNLS)", batch, *min(batched_times),
+                  f"{6 * batch} QPs, one thread")
+    proxsuite_rate = add("QP six forces, batched (proxsuite)", batch, *min(proxsuite_times),
+                         f"{6 * batch} QPs, threads={args.threads or os.cpu_count()}")
     loop_rate = add("QP six forces, qpsolvers loop", loop_batch, *min(loop_times),
                     f"{6 * loop_batch} QPs, one at a time")
     cpu_ratio = (batch / min(batched_times)[1]) / (loop_batch / min(loop_times)[1])
+    proxsuite_cpu_ratio = (batch / min(proxsuite_times)[1]) / (loop_batch / min(loop_times)[1])
     add("QP six forces, batched, closure skipped", batch,
         *timed(lambda: qp_residual_from_wrenches(wrenches, valid, settings=settings, skip=closure), args.repeats),
         "Q1 > 0 => residual 0 (Q1 time not included)")
@@ -149,18 +156,21 @@ def main() -> None:
     add("diversity (joint std, PCA 5)", batch, *timed(lambda: (joint_diversity(data["joints"]), pca_cumulative_ratio(
         grasp_features(data["wrist"], data["joints"]))), args.repeats))
 
-    ratio = qp_rate / loop_rate
+    ratio, proxsuite_ratio = qp_rate / loop_rate, proxsuite_rate / loop_rate
     if args.json:
         print(json.dumps({"batch": batch, "contacts": args.contacts, "cpu_count": os.cpu_count(),
                           "q1_grasps_per_s": q1_rate, "qp_batched_grasps_per_s": qp_rate,
+                          "qp_proxsuite_grasps_per_s": proxsuite_rate,
                           "qp_loop_grasps_per_s": loop_rate, "qp_batched_over_loop": ratio,
-                          "qp_batched_over_loop_cpu": cpu_ratio,
+                          "qp_batched_over_loop_cpu": cpu_ratio, "qp_proxsuite_over_loop": proxsuite_ratio,
+                          "qp_proxsuite_over_loop_cpu": proxsuite_cpu_ratio,
                           "metrics": records}, indent=2))
         return
     print(f"Metric throughput, batch {batch}, {args.contacts} contacts, {os.cpu_count()} CPUs, "
           f"{torch.get_num_threads()} torch threads, best of {args.repeats}")
     print(format_table(["metric", "grasps/s", "grasps/CPU-s", "ms/batch", "note"], rows))
-    print(f"batched QP / qpsolvers loop: {ratio:.2f}x wall, {cpu_ratio:.2f}x per CPU-second")
+    print(f"batched QP / qpsolvers loop: active set {ratio:.2f}x wall, {cpu_ratio:.2f}x per CPU-second; "
+          f"proxsuite {proxsuite_ratio:.2f}x wall, {proxsuite_cpu_ratio:.2f}x per CPU-second")
 
 
 if __name__ == "__main__":

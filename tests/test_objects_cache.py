@@ -101,7 +101,12 @@ def test_shipped_convex_parts_cover_sdx_25_and_come_first(tmp_path, monkeypatch)
     import coacd
 
     from sdx.objects.cache import shipped_entry_path
-    from sdx.objects.grasp_object import _convex_decomposition, convex_key, convex_settings, normalize_source
+    from sdx.objects.grasp_object import (
+        _convex_decomposition,
+        convex_key,
+        convex_settings,
+        normalize_source,
+    )
 
     monkeypatch.setenv("SDX_CACHE", str(tmp_path))  # an empty user cache
     hashes = {}

@@ -15,7 +15,9 @@ its own derived seed, so the tables do not depend on the number of workers or on
 from __future__ import annotations
 
 import json
+import multiprocessing
 import os
+import threading
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field, replace
@@ -136,8 +138,11 @@ def _spec_for_scale(spec, scale: Scale):
     return replace(spec, params=params)
 
 
-def run_unit(unit: Unit, spec, config: BenchConfig, store_root: str) -> tuple[Unit, float]:
-    """Do every stage of one unit and write its result; returns the unit and its wall time (s)."""
+def run_unit(unit: Unit, spec, config: BenchConfig, store_root: str, events=None) -> tuple[Unit, float]:
+    """Do every stage of one unit and write its result; returns the unit and its wall time (s).
+
+    events: a queue that gets each stage's name ("synthesis" first) as the stage finishes.
+    """
     import torch
 
     from sdx.bench import stages
@@ -152,8 +157,12 @@ def run_unit(unit: Unit, spec, config: BenchConfig, store_root: str) -> tuple[Un
     obj = find_object(unit.object_id, config.objects).load()
     scale = SCALES[config.scale]
     batch = synthesize(hand, obj, _spec_for_scale(spec, scale), config.candidates, config.seed)
+    if events is not None:
+        events.put("synthesis")
     for stage in unit.stages:
         getattr(stages, stage)(hand, obj, batch, config)
+        if events is not None:
+            events.put(stage)
     batch.meta["time_total_s"] = time.perf_counter() - start
     RunStore(Path(store_root)).write_result(batch)
     return unit, batch.meta["time_total_s"]
@@ -200,6 +209,7 @@ def run_bench(config: BenchConfig, out: Path, resume: bool = False, progress: Te
     failed: dict[tuple[str, str], str] = {}
     bar = tqdm(total=len(units), initial=len(units) - len(todo), desc="bench", unit="unit", file=progress,
                disable=progress is None, dynamic_ncols=True)
+    stage_bars = _stage_bars(todo, progress)
 
     def settle(unit: Unit, error: UserError | None) -> None:
         # A method that cannot run (a missing checkpoint, a hand without keypoints) fails its
@@ -208,21 +218,33 @@ def run_bench(config: BenchConfig, out: Path, resume: bool = False, progress: Te
             failed.setdefault((unit.hand, unit.method), str(error))
         bar.update()
 
+    def skip(unit: Unit) -> None:
+        # A unit of a method that already failed is not run: its stages leave the bars' totals.
+        for stage in ("synthesis", *unit.stages):
+            stage_bars[stage].total -= 1
+            stage_bars[stage].refresh()
+        bar.update()
+
     try:
         if config.workers <= 1:
+            events = _StageEvents(stage_bars)
             for unit in todo:
                 if (unit.hand, unit.method) in failed:
-                    settle(unit, None)
+                    skip(unit)
                     continue
-                bar.set_postfix_str(f"{unit.hand}/{unit.method}/{unit.object_id}: {', '.join(unit.stages)}")
+                bar.set_postfix_str(f"{unit.hand}/{unit.method}/{unit.object_id}")
                 try:
-                    run_unit(unit, spec_of[unit.method], config, str(stores[unit.hand].root))
+                    run_unit(unit, spec_of[unit.method], config, str(stores[unit.hand].root), events)
                     settle(unit, None)
                 except UserError as error:
                     settle(unit, error)
         else:
-            with ProcessPoolExecutor(max_workers=config.workers, mp_context=_spawn()) as pool:
-                futures = {pool.submit(run_unit, u, spec_of[u.method], config, str(stores[u.hand].root)): u
+            with multiprocessing.Manager() as manager, \
+                    ProcessPoolExecutor(max_workers=config.workers, mp_context=_spawn()) as pool:
+                queue = manager.Queue()
+                follower = threading.Thread(target=_follow, args=(queue, stage_bars), daemon=True)
+                follower.start()
+                futures = {pool.submit(run_unit, u, spec_of[u.method], config, str(stores[u.hand].root), queue): u
                            for u in todo}
                 for future in as_completed(futures):
                     unit = futures[future]
@@ -232,7 +254,11 @@ def run_bench(config: BenchConfig, out: Path, resume: bool = False, progress: Te
                         settle(unit, None)
                     except UserError as error:
                         settle(unit, error)
+                queue.put(None)
+                follower.join()
     finally:
+        for stage_bar in stage_bars.values():
+            stage_bar.close()
         bar.close()
     for (hand, method), reason in failed.items():
         for name in missing:
@@ -249,9 +275,34 @@ def run_bench(config: BenchConfig, out: Path, resume: bool = False, progress: Te
 
 
 def _spawn():
-    import multiprocessing
-
     return multiprocessing.get_context("spawn")
+
+
+def _stage_bars(todo: list[Unit], progress: TextIO | None) -> dict:
+    """One progress bar (with its own rate and ETA) per stage, over the units that need it."""
+    from tqdm import tqdm
+
+    names = ["synthesis", *(s for s in STAGES if any(s in u.stages for u in todo))]
+    return {name: tqdm(total=sum(name == "synthesis" or name in u.stages for u in todo), desc=f"  {name}",
+                       unit="unit", file=progress, disable=progress is None, dynamic_ncols=True, position=i + 1,
+                       leave=False)
+            for i, name in enumerate(names)}
+
+
+class _StageEvents:
+    """The in-process stand-in for the workers' queue: a finished stage moves its bar."""
+
+    def __init__(self, bars: dict):
+        self.bars = bars
+
+    def put(self, stage: str) -> None:
+        self.bars[stage].update()
+
+
+def _follow(queue, bars: dict) -> None:
+    """Move the stage bars as the workers report finished stages, until None arrives."""
+    while (stage := queue.get()) is not None:
+        bars[stage].update()
 
 
 def build_tables(config: BenchConfig, stores, specs, missing) -> list:

@@ -33,6 +33,8 @@ CONTACT_SAMPLE_SPACING = 0.002
 """Spacing (m) of the dense samples that auto contacts are chosen from."""
 PALMAR_CONE_COS = 0.7
 """Auto contacts keep samples whose normal is within ~45° of the link's palmar direction."""
+MIN_PLATE_SPHERE_RADIUS = 0.005
+"""Smallest collision-sphere radius (m) on a box: thinner plates get spheres standing out of them."""
 
 
 def _transform_points(poses: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
@@ -382,8 +384,12 @@ class Hand:
         """Cover each primitive with spheres, the fast collision model optimizers use (as BODex does).
 
         A sphere is itself; a cylinder gets spheres of its radius along its axis, at most a
-        radius apart; a box gets spheres of its smallest half-extent over its mid-plane. The
-        cover lies inside the primitive, so sphere penetrations never over-state the exact ones.
+        radius apart; a box gets spheres of its smallest half-extent over its mid-plane, at most a
+        radius apart. The cover lies inside the primitive, so sphere penetrations never over-state
+        the exact ones, except on plates thinner than 2 × `MIN_PLATE_SPHERE_RADIUS`: their spheres
+        take that radius (at most the middle half-extent) and stand out of the two faces by the
+        difference, since a true cover would need hundreds of spheres (an EZGripper palm plate of
+        3 mm: 1,600 spheres, which made self-collision cost minutes per batch).
         """
         links, centres, radii, bodies = [], [], [], []
         for p in primitives:
@@ -399,7 +405,7 @@ class Hand:
             else:
                 half = np.asarray(p.size)
                 thin = int(np.argmin(half))
-                radius = float(half[thin])
+                radius = max(float(half[thin]), min(MIN_PLATE_SPHERE_RADIUS, float(np.median(half))))
                 axes = [a for a in range(3) if a != thin]
                 ticks = []
                 for a in axes:
@@ -418,15 +424,14 @@ class Hand:
         self.sphere_radii = tensor(radii)
         """(K,) radii (m) of the collision spheres."""
         allowed = self._allowed_link_pairs()
-        mask = np.array(
-            [
-                [i < j and (bodies[i], bodies[j]) in allowed for j in range(len(bodies))]
-                for i in range(len(bodies))
-            ],
-            dtype=bool,
-        ).reshape(len(bodies), len(bodies))
+        names = sorted(set(bodies))
+        may_collide = np.array([[(a, b) in allowed for b in names] for a in names], dtype=bool).reshape(
+            len(names), len(names))
+        body = np.array([names.index(b) for b in bodies], dtype=int)
+        mask = np.triu(may_collide[body[:, None], body[None, :]], k=1)
         self.sphere_pair_mask = torch.tensor(mask, device=self.device)
-        """(K, K) True for sphere pairs i < j on links that may collide (not adjacent)."""
+        """(K, K) True for sphere pairs i < j on links that may collide (not adjacent); the
+        dense masked form was faster on CPU than gathering the pairs, even for 350 spheres."""
 
     def _zero_link_poses(self) -> dict[str, np.ndarray]:
         """Link poses relative to the palm at q = 0, float64 numpy (for set-up only)."""

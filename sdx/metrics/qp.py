@@ -11,22 +11,26 @@ with the six forces +-x +-y +-z ("forces", DESIGN.md) zero residuals mean every 
 resisted; with all twelve +-e_i ("wrenches") zero residuals are equivalent to force closure.
 Residuals are dimensionless (squared wrench units) and at most ||w_e||^2 = 1.
 
-How it is solved: through the Lagrangian dual, a 6-variable QP with the same optimal value,
+How it is solved (`QPSettings.solver`):
 
-    r_e = ||y*||^2,   y* = argmin_y 1/2 ||y||^2 - w_e^T y   s.t.   W y >= 0,
+- "active_set" (default): the primal NNLS directly, by Lawson–Hanson's active-set method run in
+  lockstep over the whole batch (`sdx.metrics.nnls`). Exact to rounding, single-threaded,
+  identical run to run; certified by the KKT conditions (dual feasibility W r >= 0 and the
+  duality gap lam^T W r, both within `certificate_tolerance`).
+- "proxsuite": the Lagrangian dual, a 6-variable QP with the same optimal value,
 
-y* being the projection of w_e onto the dual cone of cone(W). At the optimum y* equals the
-residual vector W^T lam* + w_e, and lam* is the multiplier of the constraint W y >= 0. The
-dual is strictly convex (H = I) where the primal Hessian W W^T has rank 6 in K = 8C variables;
-measured on the dev box it needs ~10 ProxQP iterations per QP (mu_in = 1e-3, no
-preconditioner) against ~13-15 for the primal. Every answer is certified: the clipped
-multipliers are feasible forces whose residual must match ||y*||^2
-(`ForceClosureQPResult.solved`), because ProxQP's infeasibility heuristic can misfire on this
-always-feasible problem (it is switched off in the batched solver).
+      r_e = ||y*||^2,   y* = argmin_y 1/2 ||y||^2 - w_e^T y   s.t.   W y >= 0,
 
-Batches go to proxsuite's parallel solver (`BatchQP` + `solve_in_parallel`);
-`qp_residual_single` goes through qpsolvers, one QP at a time, and `qp_residual_loop` (a plain
-per-grasp loop over it) is the baseline the benchmark compares against.
+  y* being the projection of w_e onto the dual cone of cone(W); at the optimum y* equals the
+  residual vector W^T lam* + w_e, and lam* is the multiplier of W y >= 0. Solved by proxsuite's
+  parallel solver (`BatchQP` + `solve_in_parallel`), ~10 ProxQP iterations per QP (mu_in =
+  1e-3, no preconditioner). Certified: the clipped multipliers are feasible forces whose
+  residual must match ||y*||^2 (`ForceClosureQPResult.solved`), because ProxQP's infeasibility
+  heuristic can misfire on this always-feasible problem (it is switched off).
+
+`qp_residual_single` goes through qpsolvers (ProxQP), one QP at a time, and
+`qp_residual_loop` (a plain per-grasp loop over it) is the baseline the benchmark compares
+against.
 
     >>> result = force_closure_qp(points, normals, mask, friction=0.5)
     >>> result.residual          # (B, 6) one residual per external force
@@ -58,18 +62,20 @@ the 2-core dev box, 6144 QPs). The padding variables stay exactly 0."""
 
 @dataclass(frozen=True)
 class QPSettings:
-    """ProxQP settings for the dual residual QP (values chosen by measurement, see module doc)."""
+    """How the residual QPs are solved (values chosen by measurement, see module doc)."""
+
+    solver: str = "active_set"
+    """"active_set" (batched Lawson–Hanson NNLS, exact, deterministic) or "proxsuite" (BatchQP)."""
 
     eps_abs: float = 1e-9
-    """Absolute KKT tolerance of ProxQP (wrench units)."""
+    """Absolute KKT tolerance of ProxQP (wrench units); proxsuite and qpsolvers only."""
     mu_in: float = 1e-3
     """Initial proximal step of the inequality multipliers (dimensionless); 1e-3 cut the
     iterations by ~25 % against ProxQP's default 0.1 on these problems."""
     threads: int | None = None
-    """Threads of the batched solver; None = all cores."""
+    """Threads of proxsuite's batched solver; None = all cores."""
     certificate_tolerance: float = 1e-6
-    """Solved when y* is feasible and the residual of the clipped multipliers matches ||y*||^2
-    within this (squared wrench units)."""
+    """Solved when the dual is feasible and the optimality gap is within this (squared wrench units)."""
 
 
 @dataclass(frozen=True)
@@ -117,7 +123,7 @@ def force_closure_qp(
     settings: QPSettings = QPSettings(),
     skip=None,
 ) -> ForceClosureQPResult:
-    """QP residuals of a batch of grasps, solved in parallel with proxsuite.
+    """QP residuals of a batch of grasps, batched (`settings.solver`).
 
     Args:
         points: (B, C, 3) contact points (m).
@@ -159,9 +165,6 @@ def qp_residual_from_wrenches(
     `force_closure_q1`): their residuals are exactly 0, since cone(W) is all of R^6, so their
     QPs are not solved (their edge forces are left at 0).
     """
-    import proxsuite
-
-    dense = proxsuite.proxqp.dense
     wrenches = _as_numpy(wrenches)
     batch, count, _ = wrenches.shape
     valid = np.ones((batch, count), dtype=bool) if valid is None else np.asarray(valid, dtype=bool)
@@ -170,75 +173,85 @@ def qp_residual_from_wrenches(
     broken = (valid & ~np.isfinite(wrenches).all(-1)).any(1)
     targets = _externals(external)
     n_ext = len(targets)
-    size = 6 + PADDING_VARIABLES
-    identity = np.eye(size)
-    linear = np.zeros((n_ext, size))
-    linear[:, :6] = -targets
-    problems = dense.BatchQP()
-    index = []  # (grasp, external, rows of W) of each QP in `problems`
-    for b in range(batch):
-        rows = np.nonzero(valid[b])[0]
-        if skip[b] or broken[b] or not len(rows):
-            continue
-        constraint = np.zeros((len(rows), size))
-        constraint[:, :6] = -wrenches[b, rows]
-        lower = np.full(len(rows), -1e20)
-        upper = np.zeros(len(rows))
-        for e in range(n_ext):
-            qp = problems.init_qp_in_place(size, 0, len(rows))
-            qp_settings = qp.settings
-            qp_settings.eps_abs = settings.eps_abs
-            qp_settings.eps_rel = 0.0
-            # The dual is always feasible (y = 0): switch off the infeasibility heuristic,
-            # which otherwise stops a few of these problems early.
-            qp_settings.eps_primal_inf = 1e-12
-            qp_settings.eps_dual_inf = 1e-12
-            qp.init(
-                identity,
-                linear[e],
-                None,
-                None,
-                constraint,
-                lower,
-                upper,
-                compute_preconditioner=False,
-                mu_in=settings.mu_in,
-            )
-            index.append((b, e, rows))
-    if index:
-        # proxsuite sets the process-wide OpenMP thread count (None meant 1), which torch
-        # shares: pass an explicit count and give torch its own back afterwards.
-        torch_threads = torch.get_num_threads()
-        try:
-            dense.solve_in_parallel(problems, settings.threads or os.cpu_count() or 1)
-        finally:
-            torch.set_num_threads(torch_threads)
     residual = np.sum(targets**2, axis=1)[None].repeat(batch, 0)  # no contacts: nothing resists
     residual[skip] = 0.0
     edge_forces = np.zeros((batch, n_ext, count))
     solved = np.ones((batch, n_ext), dtype=bool)
     solved[broken] = False
-    if not index:
-        return ForceClosureQPResult(residual=residual, edge_forces=edge_forces, solved=solved)
+    grasps = np.nonzero(~skip & ~broken & valid.any(1))[0]
+    if len(grasps):
+        grasp_of, external_of = np.repeat(grasps, n_ext), np.tile(np.arange(n_ext), len(grasps))
+        solve = {"active_set": _solve_active_set, "proxsuite": _solve_proxsuite}.get(settings.solver)
+        if solve is None:
+            raise ValueError(f"QPSettings.solver must be 'active_set' or 'proxsuite', got {settings.solver!r}")
+        value, forces, ok = solve(wrenches[grasp_of], valid[grasp_of], targets[external_of], settings)
+        residual[grasp_of, external_of] = value
+        edge_forces[grasp_of, external_of] = forces
+        solved[grasp_of, external_of] = ok
+    return ForceClosureQPResult(residual=residual, edge_forces=edge_forces, solved=solved)
+
+
+def _solve_active_set(wrenches, valid, targets, settings: QPSettings):
+    """(value, edge forces, solved) of the QPs (n, K, 6) x (n, 6) by batched Lawson–Hanson."""
+    from sdx.metrics.nnls import nnls_batched
+
+    wrenches = np.where(valid[..., None], wrenches, 0.0)  # rows of absent contacts may hold anything
+    result = nnls_batched(wrenches, -targets, valid)
+    forces = result.x
+    dual = -result.residual  # W^T lam + w: the residual vector, and the dual solution
+    slack = np.einsum("nkd,nd->nk", wrenches, dual)
+    feasible = np.where(valid, slack, np.inf).min(1) >= -settings.certificate_tolerance
+    gap = np.einsum("nk,nk->n", forces, slack)  # primal minus dual objective
+    ok = result.converged & feasible & (np.abs(gap) <= settings.certificate_tolerance)
+    return np.einsum("nd,nd->n", dual, dual), forces, ok
+
+
+def _solve_proxsuite(wrenches, valid, targets, settings: QPSettings):
+    """(value, edge forces, solved) of the QPs (n, K, 6) x (n, 6) by proxsuite's BatchQP (the dual)."""
+    import proxsuite
+
+    dense = proxsuite.proxqp.dense
+    count = wrenches.shape[1]
+    size = 6 + PADDING_VARIABLES
+    identity = np.eye(size)
+    linear = np.zeros((len(targets), size))
+    linear[:, :6] = -targets
+    problems = dense.BatchQP()
+    for i in range(len(targets)):
+        rows = np.nonzero(valid[i])[0]
+        constraint = np.zeros((len(rows), size))
+        constraint[:, :6] = -wrenches[i, rows]
+        qp = problems.init_qp_in_place(size, 0, len(rows))
+        qp_settings = qp.settings
+        qp_settings.eps_abs = settings.eps_abs
+        qp_settings.eps_rel = 0.0
+        # The dual is always feasible (y = 0): switch off the infeasibility heuristic,
+        # which otherwise stops a few of these problems early.
+        qp_settings.eps_primal_inf = 1e-12
+        qp_settings.eps_dual_inf = 1e-12
+        qp.init(identity, linear[i], None, None, constraint, np.full(len(rows), -1e20), np.zeros(len(rows)),
+                compute_preconditioner=False, mu_in=settings.mu_in)
+    # proxsuite sets the process-wide OpenMP thread count (None meant 1), which torch
+    # shares: pass an explicit count and give torch its own back afterwards.
+    torch_threads = torch.get_num_threads()
+    try:
+        dense.solve_in_parallel(problems, settings.threads or os.cpu_count() or 1)
+    finally:
+        torch.set_num_threads(torch_threads)
     # Gather the solutions, then certify them all at once (see `_certify`).
-    grasp_of = np.array([b for b, _, _ in index])
-    external_of = np.array([e for _, e, _ in index])
-    dual = np.empty((len(index), 6))
-    multipliers = np.zeros((len(index), count))
-    for i, (_, _, rows) in enumerate(index):
+    dual = np.empty((len(targets), 6))
+    multipliers = np.zeros((len(targets), count))
+    for i in range(len(targets)):
         results = problems.get(i).results
         dual[i] = results.x[:6]
-        multipliers[i, rows] = results.z
+        multipliers[i, valid[i]] = results.z
     forces = np.maximum(multipliers, 0.0)  # padding rows have zero wrenches and stay at 0
-    primal = np.einsum("nk,nkd->nd", forces, wrenches[grasp_of]) + targets[external_of]
+    primal = np.einsum("nk,nkd->nd", forces, wrenches) + targets
     upper = np.einsum("nd,nd->n", primal, primal)
     value = np.einsum("nd,nd->n", dual, dual)
-    slack = np.einsum("nkd,nd->nk", wrenches[grasp_of], dual)
-    feasible = np.where(valid[grasp_of], slack, np.inf).min(1) >= -settings.certificate_tolerance
-    residual[grasp_of, external_of] = value
-    edge_forces[grasp_of, external_of] = forces
-    solved[grasp_of, external_of] = feasible & (np.abs(upper - value) <= settings.certificate_tolerance)
-    return ForceClosureQPResult(residual=residual, edge_forces=edge_forces, solved=solved)
+    slack = np.einsum("nkd,nd->nk", wrenches, dual)
+    feasible = np.where(valid, slack, np.inf).min(1) >= -settings.certificate_tolerance
+    return value, forces, feasible & (np.abs(upper - value) <= settings.certificate_tolerance)
 
 
 def qp_residual_single(wrenches, external="forces", settings: QPSettings = QPSettings()):

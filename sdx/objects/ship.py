@@ -10,7 +10,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from sdx.objects.cache import SHIPPED_ROOT, entry_path, read_prepared, shipped_entry_path, write_entry
+from sdx.objects.cache import (
+    SHIPPED_ROOT,
+    entry_path,
+    read_prepared,
+    shipped_entry_path,
+    write_entry,
+)
 from sdx.objects.catalog import load_object_set
 from sdx.objects.grasp_object import convex_key, convex_settings
 
