@@ -85,3 +85,12 @@ def test_a_bad_table_spec_names_the_key(tmp_path):
     path.write_text("name: bad\nmethods: [a]\ncolumns:\n  - {key: x, header: X, stat: median}\n")
     with pytest.raises(ConfigError, match=r"`columns\[0\]\.stat` is 'median'"):
         load_table_spec(path)
+
+
+def test_per_hand_rows_are_named_by_hand_and_paper_values_stay_apart():
+    spec = builtin_tables()["multidex"]
+    shadow = batch("bodex", "a", multidex_success=[True, False])
+    table = build_table(spec, {"shadow": [shadow]}, {"candidates": 2, "objects": 1, "method": "bodex"})
+    row = dict(zip(table.headers, next(r for r in table.rows if r[0] == "shadow"), strict=True))
+    assert row["Success"] == "50.0%" and row["Success (paper)"] == "77.2%"
+    assert "GenDexGrasp" in table.caption and not any("GenDexGrasp" in str(r[0]) for r in table.rows)

@@ -21,8 +21,8 @@ caption: >-
 paper:
   source: SynManDex (arXiv 2606.09798), main comparison
   rows:
-    dexonomy: {label: Dexonomy-XHand, artifact: pose, bimanual: "no", penetration_mm: 4.7, fc_success: 0.425, bench_success: 0.368, admitted: 0.283}
-    dexgraspnet: {label: DexGraspNet, artifact: pose, bimanual: "no", penetration_mm: 3.4, fc_success: 0.548, bench_success: 0.462, admitted: 0.339}
-    bodex: {label: BODex, artifact: pose, bimanual: "no", penetration_mm: 1.4, fc_success: 0.746, bench_success: 0.635, admitted: 0.457}
-    ultradexgrasp: {label: UltraDexGrasp, artifact: trajectory, bimanual: "yes", penetration_mm: 1.9, fc_success: 0.708, bench_success: 0.621, admitted: 0.586}
-    synmandex: {label: SynManDex, artifact: trajectory, bimanual: "yes", penetration_mm: 0.6, fc_success: 0.864, bench_success: 0.789, admitted: 0.658}
+    dexonomy: {artifact: pose, bimanual: "no", penetration_mm: 4.7, fc_success: 0.425, bench_success: 0.368, admitted: 0.283}
+    dexgraspnet: {artifact: pose, bimanual: "no", penetration_mm: 3.4, fc_success: 0.548, bench_success: 0.462, admitted: 0.339}
+    bodex: {artifact: pose, bimanual: "no", penetration_mm: 1.4, fc_success: 0.746, bench_success: 0.635, admitted: 0.457}
+    ultradexgrasp: {artifact: trajectory, bimanual: "yes", penetration_mm: 1.9, fc_success: 0.708, bench_success: 0.621, admitted: 0.586}
+    synmandex: {artifact: trajectory, bimanual: "yes", penetration_mm: 0.6, fc_success: 0.864, bench_success: 0.789, admitted: 0.658}

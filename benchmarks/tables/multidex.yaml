@@ -11,8 +11,9 @@ caption: >-
   GenDexGrasp-style evaluation per hand: Success = MultiDex 6-axis disturbance test (0.5 m/s^2 for 1 s
   per axis, displacement < 2 cm) in {lift_sim}; Diversity = mean joint-angle standard deviation (rad);
   Time = wall-clock seconds per grasp on this CPU. Method {method}; {candidates} candidates per
-  object, {objects} objects. Paper row: GenDexGrasp on ShadowHand (MultiDex test set, GPU).
+  object, {objects} objects. Paper columns of the shadow row: GenDexGrasp on ShadowHand (MultiDex
+  test set, GPU), not BODex.
 paper:
   source: GenDexGrasp (Li et al. 2022), ShadowHand test set
   rows:
-    shadow: {label: GenDexGrasp (paper), multidex_success: 0.7719, joints: 0.207, time_per_grasp_s: 16.42}
+    shadow: {multidex_success: 0.7719, joints: 0.207, time_per_grasp_s: 16.42}

@@ -46,11 +46,12 @@ class Scale:
 
 
 SCALES = {
-    # Every table within ~15 minutes on two cores (README gives the measured time): all of
-    # sdx-25, 2 candidates per object, shortened iteration budgets.
+    # Every table within 15 minutes on two cores (README gives the measured time): all of
+    # sdx-25, 2 candidates per object, shortened iteration budgets. BODex runs in 7 of the 12
+    # (hand, method) rows, so its budget sets the run time.
     "quick": Scale(objects="sdx-25", limit=None, candidates=2,
                    refiner_overrides={"ground": {"steps": 200}, "anneal": {"iterations": 300},
-                                      "bilevel": {"iterations": 150}}),
+                                      "bilevel": {"iterations": 100}}),
     # The paper's protocol: sdx-312, 240 candidates, published iteration counts (DexGraspNet 6000).
     "paper": Scale(objects="sdx-312", limit=None, candidates=240,
                    refiner_overrides={"anneal": {"iterations": 6000}}),

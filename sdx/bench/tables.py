@@ -356,7 +356,7 @@ def build_table(
                 column_value(c, [], specs.get(name)) or paper.get(c.key) for c in spec_cols
             ]
             rows.append(
-                [label(name, paper.get("label", name) if spec.kind == "per_hand" else name)]
+                [label(name, name)]
                 + spec_values
                 + ours
                 + [_format_paper(c, paper.get(c.key)) for c in measured_cols]
