@@ -33,7 +33,8 @@ class NNLSResult:
     iterations: int
     """Lockstep iterations the whole batch took."""
     converged: np.ndarray
-    """(N,) bool, the problem reached its optimality test within the iteration cap."""
+    """(N,) bool, the problem passed the optimality test (no free column with a positive
+    gradient) within the iteration cap."""
 
 
 def _passive_least_squares(columns: np.ndarray, targets: np.ndarray, slots: np.ndarray) -> np.ndarray:
@@ -74,6 +75,7 @@ def nnls_batched(
     size = np.zeros(count, dtype=int)
     adding = np.ones(count, dtype=bool)  # the next step adds a column (else it solves on P)
     running = np.ones(count, dtype=bool)
+    converged = np.zeros(count, dtype=bool)
     cap, iterations = max_iterations or 3 * width + 10, 0
     while running.any() and iterations < cap:
         iterations += 1
@@ -84,7 +86,10 @@ def nnls_batched(
             gradient = np.einsum("nkd,nd->nk", columns[grow], residual)
             gradient = np.where(allowed[grow] & ~passive[grow], gradient, -np.inf)
             best = gradient.argmax(1)
-            done = (gradient[np.arange(len(grow)), best] <= GRADIENT_TOLERANCE) | (size[grow] >= dim)
+            optimal = gradient[np.arange(len(grow)), best] <= GRADIENT_TOLERANCE
+            # D independent passive columns leave no residual; more gain means rounding error.
+            done = optimal | (size[grow] >= dim)
+            converged[grow[optimal]] = True
             running[grow[done]] = False
             grow, best = grow[~done], best[~done]
             slots[grow, size[grow]] = best
@@ -117,4 +122,4 @@ def nnls_batched(
         size[solve] = (slots[solve] >= 0).sum(1)
         adding[solve] = accept
     residual = targets - np.einsum("nk,nkd->nd", x, columns)
-    return NNLSResult(x=x, residual=residual, iterations=iterations, converged=~running)
+    return NNLSResult(x=x, residual=residual, iterations=iterations, converged=converged)
