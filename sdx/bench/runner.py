@@ -301,9 +301,13 @@ class _StageEvents:
 
 
 def _follow(queue, bars: dict) -> None:
-    """Move the stage bars as the workers report finished stages, until None arrives."""
-    while (stage := queue.get()) is not None:
-        bars[stage].update()
+    """Move the stage bars as the workers report finished stages, until None arrives (or the
+    queue's manager is gone, when the run was interrupted)."""
+    try:
+        while (stage := queue.get()) is not None:
+            bars[stage].update()
+    except (EOFError, OSError):
+        pass
 
 
 def build_tables(config: BenchConfig, stores, specs, missing) -> list:
