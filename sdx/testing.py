@@ -1,16 +1,18 @@
 """Helpers for plugin authors' own test suites.
 
 # tests/test_my_hand.py
-from sdx.testing import assert_hand_conforms
+from sdx.testing import assert_hand_conforms, assert_sapien_drives_reach_presets
 def test_conforms():
     assert_hand_conforms("my_hand")        # or a path to hand.yaml
+def test_drives():
+    assert_sapien_drives_reach_presets(load_hand("my_hand"))
 """
 
 from __future__ import annotations
 
 from sdx.hands.check import HandReport, check_hand
 
-__all__ = ["assert_hand_conforms", "check_hand"]
+__all__ = ["assert_hand_conforms", "assert_sapien_drives_reach_presets", "check_hand"]
 
 
 def assert_hand_conforms(name_or_path: str) -> HandReport:
@@ -20,3 +22,35 @@ def assert_hand_conforms(name_or_path: str) -> HandReport:
         lines = "\n".join(f"  {r.name}: {r.detail}" for r in report.failures)
         raise AssertionError(f"hand {report.hand} fails the sdx conformance check:\n{lines}")
     return report
+
+
+def assert_sapien_drives_reach_presets(hand, stiffness: float = 50.0, damping: float = 2.0,
+                                       tolerance: float = 0.02) -> None:
+    """Load the hand's URDF into SAPIEN (root fixed) and drive it to its open and closed presets
+    with stiff PD drives; every joint must end within `tolerance` (rad or m) of its target.
+
+    PhysX lets any two links collide unless one is the other's parent, so primitives that
+    overlap across a joint hold the joints off their targets: this catches that. Also checks
+    the URDF's joint count and total mass against hand.yaml.
+    """
+    import sapien
+
+    scene = sapien.Scene(systems=[sapien.physx.PhysxCpuSystem()])
+    scene.set_timestep(1 / 240)
+    loader = scene.create_urdf_loader()
+    loader.fix_root_link = True
+    robot = loader.load(str(hand.config.urdf_path))
+    assert robot.dof == hand.dof, f"SAPIEN sees {robot.dof} joints, hand.yaml {hand.dof}"
+    mass = sum(link.mass for link in robot.links)
+    assert abs(mass - hand.config.mass) <= 1e-3, f"URDF mass {mass:.4f} kg, hand.yaml {hand.config.mass} kg"
+    joints = robot.get_active_joints()
+    for preset in ("open", "closed"):
+        q = hand.joints_from_actuated(hand.preset(preset)[None])[0]
+        target = [float(q[hand.joint_names.index(j.name)]) for j in joints]
+        for joint, value in zip(joints, target, strict=True):
+            joint.set_drive_property(stiffness=stiffness, damping=damping, force_limit=50.0)
+            joint.set_drive_target(value)
+        for _ in range(600):
+            scene.step()
+        error = max(abs(a - b) for a, b in zip(robot.get_qpos(), target, strict=True))
+        assert error < tolerance, f"the {preset!r} preset is missed by {error:.3f} in SAPIEN"

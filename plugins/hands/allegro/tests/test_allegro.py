@@ -14,7 +14,7 @@ import pytest
 import torch
 
 from sdx.hands import load_hand
-from sdx.testing import assert_hand_conforms
+from sdx.testing import assert_hand_conforms, assert_sapien_drives_reach_presets
 
 HAND_YAML = Path(__file__).resolve().parents[1] / "sdx_hand_allegro" / "hand.yaml"
 TIPS = ("link_3.0_tip", "link_7.0_tip", "link_11.0_tip", "link_15.0_tip")
@@ -113,11 +113,6 @@ def test_conforms():
 
 
 @pytest.mark.slow
-def test_sapien_loads_the_urdf(hand):
-    sapien = pytest.importorskip("sapien")
-    scene = sapien.Scene(systems=[sapien.physx.PhysxCpuSystem()])
-    loader = scene.create_urdf_loader()
-    loader.fix_root_link = True
-    robot = loader.load(str(hand.config.urdf_path))
-    assert robot.dof == 16
-    assert sum(link.mass for link in robot.links) == pytest.approx(hand.config.mass, abs=1e-3)
+def test_sapien_drives_reach_the_presets(hand):
+    pytest.importorskip("sapien")
+    assert_sapien_drives_reach_presets(hand)

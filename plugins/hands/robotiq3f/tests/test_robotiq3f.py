@@ -9,7 +9,7 @@ import pytest
 import torch
 
 from sdx.hands import load_hand
-from sdx.testing import assert_hand_conforms
+from sdx.testing import assert_hand_conforms, assert_sapien_drives_reach_presets
 
 HAND_YAML = Path(__file__).parents[1] / "sdx_hand_robotiq3f" / "hand.yaml"
 MM = 1e-3
@@ -108,23 +108,5 @@ def test_passes_conformance_check():
 
 @pytest.mark.slow
 def test_sapien_drives_reach_the_presets(hand):
-    # PhysX lets any two links collide unless one is the other's parent: overlapping boxes would
-    # hold the joints off their targets. Stiff PD drives must reach both presets.
-    sapien = pytest.importorskip("sapien")
-    scene = sapien.Scene(systems=[sapien.physx.PhysxCpuSystem()])
-    scene.set_timestep(1 / 240)
-    loader = scene.create_urdf_loader()
-    loader.fix_root_link = True
-    robot = loader.load(str(hand.config.urdf_path))
-    assert robot.dof == hand.dof
-    assert sum(link.mass for link in robot.links) == pytest.approx(hand.config.mass, abs=1e-3)
-    joints = robot.get_active_joints()
-    for preset in ("open", "closed"):
-        q = hand.joints_from_actuated(hand.preset(preset)[None])[0]
-        target = [float(q[hand.joint_names.index(j.name)]) for j in joints]
-        for joint, value in zip(joints, target, strict=True):
-            joint.set_drive_property(stiffness=50.0, damping=2.0, force_limit=50.0)
-            joint.set_drive_target(value)
-        for _ in range(600):
-            scene.step()
-        assert max(abs(a - b) for a, b in zip(robot.get_qpos(), target, strict=True)) < 0.02, preset
+    pytest.importorskip("sapien")
+    assert_sapien_drives_reach_presets(hand)
