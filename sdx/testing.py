@@ -12,7 +12,22 @@ from __future__ import annotations
 
 from sdx.hands.check import HandReport, check_hand
 
-__all__ = ["assert_hand_conforms", "assert_sapien_drives_reach_presets", "check_hand"]
+__all__ = ["assert_hand_conforms", "assert_sapien_drives_reach_presets", "check_hand", "joint_vector", "link_position"]
+
+
+def joint_vector(hand, **values: float):
+    """(1, dof) float64 joint vector of `hand`, zero except the named joints (for FK checks)."""
+    import torch
+
+    q = torch.zeros(1, hand.dof, dtype=torch.float64)
+    for name, value in values.items():
+        q[0, hand.joint_names.index(name)] = value
+    return q
+
+
+def link_position(hand, q, link: str):
+    """(3,) position of `link` for one joint vector q (1, dof), in the hand's base frame."""
+    return hand.forward_kinematics(q).link_poses[link][0, :3, 3]
 
 
 def assert_hand_conforms(name_or_path: str) -> HandReport:

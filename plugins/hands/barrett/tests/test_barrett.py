@@ -9,7 +9,12 @@ import pytest
 import torch
 
 from sdx.hands import load_hand
-from sdx.testing import assert_hand_conforms, assert_sapien_drives_reach_presets
+from sdx.testing import (
+    assert_hand_conforms,
+    assert_sapien_drives_reach_presets,
+    joint_vector,
+    link_position,
+)
 
 HAND_YAML = Path(__file__).parents[1] / "sdx_hand_barrett" / "hand.yaml"
 MM = 1e-3
@@ -36,17 +41,6 @@ def hand():
     return load_hand(str(HAND_YAML), dtype=torch.float64)
 
 
-def _joints(hand, **values: float) -> torch.Tensor:
-    q = torch.zeros(1, hand.dof, dtype=torch.float64)
-    for name, value in values.items():
-        q[0, hand.joint_names.index(name)] = value
-    return q
-
-
-def _position(hand, q: torch.Tensor, link: str) -> torch.Tensor:
-    return hand.forward_kinematics(q).link_poses[link][0, :3, 3]
-
-
 def test_joint_counts(hand):
     assert hand.dof == 8
     assert hand.actuated_dof == 4
@@ -55,7 +49,7 @@ def test_joint_counts(hand):
 
 @pytest.mark.parametrize("link", sorted(ZERO_POSE))
 def test_zero_pose(hand, link):
-    got = _position(hand, _joints(hand), link)
+    got = link_position(hand, joint_vector(hand), link)
     assert torch.allclose(got, torch.tensor(ZERO_POSE[link], dtype=torch.float64), atol=MM)
 
 
@@ -63,7 +57,7 @@ def test_thumb_raised_vertical(hand):
     # j32 = pi/2 turns finger 3 about the palm's +x through its proximal axis (0, 0.05, 0.0591):
     # (dy, dz) -> (-dz, dy). The tip's offset (0.069936 + 0.043846, 0.003 + 0.039479) becomes
     # (-0.042479, 0.113782), so the tip is at (0, 0.007521, 0.172882), right above the palm.
-    got = _position(hand, _joints(hand, j32=math.pi / 2), "finger_3_tip")
+    got = link_position(hand, joint_vector(hand, j32=math.pi / 2), "finger_3_tip")
     assert torch.allclose(
         got, torch.tensor([0.0, 0.007521, 0.172882], dtype=torch.float64), atol=MM
     )

@@ -9,7 +9,12 @@ import pytest
 import torch
 
 from sdx.hands import load_hand
-from sdx.testing import assert_hand_conforms, assert_sapien_drives_reach_presets
+from sdx.testing import (
+    assert_hand_conforms,
+    assert_sapien_drives_reach_presets,
+    joint_vector,
+    link_position,
+)
 
 HAND_YAML = Path(__file__).parents[1] / "sdx_hand_robotiq3f" / "hand.yaml"
 MM = 1e-3
@@ -37,17 +42,6 @@ def hand():
     return load_hand(str(HAND_YAML), dtype=torch.float64)
 
 
-def _joints(hand, **values: float) -> torch.Tensor:
-    q = torch.zeros(1, hand.dof, dtype=torch.float64)
-    for name, value in values.items():
-        q[0, hand.joint_names.index(name)] = value
-    return q
-
-
-def _position(hand, q: torch.Tensor, link: str) -> torch.Tensor:
-    return hand.forward_kinematics(q).link_poses[link][0, :3, 3]
-
-
 def test_joint_counts(hand):
     assert hand.dof == 11
     assert hand.actuated_dof == 4
@@ -61,14 +55,14 @@ def test_joint_counts(hand):
 
 @pytest.mark.parametrize("link", sorted(ZERO_POSE))
 def test_zero_pose(hand, link):
-    got = _position(hand, _joints(hand), link)
+    got = link_position(hand, joint_vector(hand), link)
     assert torch.allclose(got, torch.tensor(ZERO_POSE[link], dtype=torch.float64), atol=MM)
 
 
 def test_middle_proximal_quarter_turn(hand):
     # joint_1 = pi/2 turns the whole straight middle finger about +z through (0.0455, 0.0414):
     # the tip's offset (0.040701, 0.108410) becomes (-0.108410, 0.040701), over fingers 1 and 2.
-    got = _position(hand, _joints(hand, finger_middle_joint_1=math.pi / 2), "finger_middle_tip")
+    got = link_position(hand, joint_vector(hand, finger_middle_joint_1=math.pi / 2), "finger_middle_tip")
     assert torch.allclose(
         got, torch.tensor([-0.062910, 0.082101, 0.0], dtype=torch.float64), atol=MM
     )
@@ -77,8 +71,8 @@ def test_middle_proximal_quarter_turn(hand):
 def test_scissor_spreads_fingers_apart(hand):
     # The scissor axis is the palm's +x through (-0.0455, 0.0214, +-0.036): 0.19 rad tilts
     # finger 1's tip offset (0.128410 up) to (0.126095 up, 0.024254 out), finger 2's mirrored.
-    q = _joints(hand, palm_finger_1_joint=0.19, palm_finger_2_joint=-0.19)
-    tip1, tip2 = _position(hand, q, "finger_1_tip"), _position(hand, q, "finger_2_tip")
+    q = joint_vector(hand, palm_finger_1_joint=0.19, palm_finger_2_joint=-0.19)
+    tip1, tip2 = link_position(hand, q, "finger_1_tip"), link_position(hand, q, "finger_2_tip")
     assert torch.allclose(
         tip1, torch.tensor([-0.086201, 0.147495, 0.060254], dtype=torch.float64), atol=MM
     )
