@@ -22,7 +22,7 @@ def boxes(tmp_path_factory):
     return folder
 
 
-def config(boxes, workers: int, candidates: int = 2) -> BenchConfig:
+def config(boxes, workers: int, candidates: int = 2, batch_candidates: int = 256) -> BenchConfig:
     # retarget_only: the fastest row (no refinement); the ablation table needs metrics and
     # human-likeness only, so no simulator runs.
     return BenchConfig(
@@ -37,6 +37,7 @@ def config(boxes, workers: int, candidates: int = 2) -> BenchConfig:
         bench_sim="mujoco",
         seed=3,
         workers=workers,
+        batch_candidates=batch_candidates,
     )
 
 
@@ -50,7 +51,11 @@ def results(out):
 
 def test_bench_runs_resumes_and_refuses(tmp_path, boxes, monkeypatch):
     progress = io.StringIO()
-    tables = run_bench(config(boxes, workers=2), tmp_path / "two", progress=progress)
+    # Two workers on one object per unit; then one worker on all three objects in one batch,
+    # killed between objects and resumed: the same results (each object has its own stream).
+    tables = run_bench(
+        config(boxes, workers=2, batch_candidates=2), tmp_path / "two", progress=progress
+    )
     expected = results(tmp_path / "two")
     assert len(expected) == 3 and [t.spec.name for t in tables] == ["ablation"]
     for suffix in ("md", "csv", "json", "tex"):

@@ -1,10 +1,13 @@
 """`sdx bench`: plan the work units the requested tables need, run them resumably, build the tables.
 
-A work unit is one (hand, method, object): synthesize the candidates, then every stage a table
-needs — metrics (always), human-likeness, the DexGraspBench disturbance test (MuJoCo), the
-admission gate (UR5e IK + SAPIEN lift), the MultiDex disturbance test — and write the result
-once, atomically. Units run in `workers` processes (one torch thread each); each draws from
-its own derived seed, so the tables do not depend on the number of workers or on interruptions.
+A work unit is one (hand, method) and a run of consecutive objects: synthesize their candidates
+in one batch (`synthesize_many`: about `batch_candidates` candidates, so an iteration is not
+mostly dispatch), then for each object every stage a table needs — metrics (always),
+human-likeness, the DexGraspBench disturbance test (MuJoCo), the admission gate (UR5e IK +
+SAPIEN lift), the MultiDex disturbance test — and write its result once, atomically. Units run
+in `workers` processes (one torch thread each); each object draws from its own derived seed and
+the object runs are fixed by the config, so the tables do not depend on the number of workers
+or on interruptions.
 
     RUNDIR/bench.json          the resolved bench config (a mismatched --resume is refused)
     RUNDIR/<hand>/             one run store per hand (config, provenance, environment, results)
@@ -50,12 +53,16 @@ class Scale:
 
 SCALES = {
     # Every table within 15 minutes on two cores (README gives the measured time): all of
-    # sdx-25, 2 candidates per object; each method's plugin shortens its own iteration budget
+    # sdx-25, 8 candidates per object; each method's plugin shortens its own iteration budget
     # for this scale (`GeneratorSpec.scales["quick"]`).
-    "quick": Scale(objects="sdx-25", limit=None, candidates=2),
+    "quick": Scale(objects="sdx-25", limit=None, candidates=8),
     # The paper's protocol: sdx-312, 240 candidates, the methods' published settings.
     "paper": Scale(objects="sdx-312", limit=None, candidates=240),
 }
+
+
+BATCH_CANDIDATES = 256
+"""Candidates a unit synthesizes in one batch, by default: as many whole objects as fit."""
 
 
 @dataclass(frozen=True)
@@ -63,7 +70,8 @@ class Unit:
     hand: str
     method: str
     """Row name: a generator plugin or a table's variant of one."""
-    object_id: str
+    object_ids: tuple[str, ...]
+    """Consecutive objects of the set, synthesized in one batch."""
     stages: tuple[str, ...]
 
 
@@ -80,6 +88,14 @@ class BenchConfig:
     bench_sim: str
     seed: int
     workers: int
+    batch_candidates: int = BATCH_CANDIDATES
+    """Candidates per synthesis batch: objects are grouped ⌊batch_candidates / candidates⌋ (at
+    least 1) at a time. It changes results only through a method's own batch statistics
+    (DexGraspNet's RMSProp), so it is part of the resolved config."""
+
+    @property
+    def objects_per_batch(self) -> int:
+        return max(1, self.batch_candidates // self.candidates)
 
     def resolved(self) -> dict[str, Any]:
         return {"sdx": __version__, **asdict(self), "scale_params": asdict(SCALES[self.scale])}
@@ -128,10 +144,11 @@ def plan(
         for hand in hands:
             for method in found:
                 stages.setdefault((hand, method), set()).update(TABLE_STAGES[name])
+    step = config.objects_per_batch
     units = [
-        Unit(hand, method, object_id, tuple(s for s in STAGES if s in needed))
+        Unit(hand, method, tuple(objects[i : i + step]), tuple(s for s in STAGES if s in needed))
         for (hand, method), needed in stages.items()
-        for object_id in objects
+        for i in range(0, len(objects), step)
     ]
     return units, specs, missing
 
@@ -142,32 +159,44 @@ def plan(
 def run_unit(
     unit: Unit, spec, config: BenchConfig, store_root: str, events=None
 ) -> tuple[Unit, float]:
-    """Do every stage of one unit and write its result; returns the unit and its wall time (s).
+    """Synthesize a unit's objects in one batch, do every stage per object and write each
+    object's result (objects already stored are not redone); returns the unit and its wall
+    time (s).
 
-    events: a queue that gets each stage's name ("synthesis" first) as the stage finishes.
+    events: a queue that gets each stage's name ("synthesis" first) as an object finishes it.
     """
     import torch
 
     from sdx.bench import stages
-    from sdx.generation import synthesize
+    from sdx.generation import synthesize_many
     from sdx.hands import load_hand
     from sdx.objects import find_object
     from sdx.store import RunStore
 
     torch.set_num_threads(1)
     start = time.perf_counter()
+    store = RunStore(Path(store_root))
     hand = load_hand(unit.hand)
-    obj = find_object(unit.object_id, config.objects).load()
-    batch = synthesize(hand, obj, spec.at_scale(config.scale), config.candidates, config.seed)
-    if events is not None:
-        events.put("synthesis")
-    for stage in unit.stages:
-        getattr(stages, stage)(hand, obj, batch, config)
+    objects = [find_object(o, config.objects).load() for o in unit.object_ids]
+    batches = synthesize_many(
+        hand, objects, spec.at_scale(config.scale), config.candidates, config.seed
+    )
+    synthesized = time.perf_counter()
+    for obj, batch in zip(objects, batches, strict=True):
         if events is not None:
-            events.put(stage)
-    batch.meta["time_total_s"] = time.perf_counter() - start
-    RunStore(Path(store_root)).write_result(batch)
-    return unit, batch.meta["time_total_s"]
+            events.put("synthesis")
+        if store.has_result(unit.method, obj.id):
+            continue
+        begun = time.perf_counter()
+        for stage in unit.stages:
+            getattr(stages, stage)(hand, obj, batch, config)
+            if events is not None:
+                events.put(stage)
+        # The object's share of the batch's synthesis, and its own stages.
+        share = (synthesized - start) * len(batch) / sum(len(b) for b in batches)
+        batch.meta["time_total_s"] = share + time.perf_counter() - begun
+        store.write_result(batch)
+    return unit, time.perf_counter() - start
 
 
 def run_bench(
@@ -223,32 +252,38 @@ def run_bench(
             resume=True,
         )
     spec_of = {m: s for table_specs in specs.values() for m, s in table_specs.items()}
-    todo = [u for u in units if not stores[u.hand].has_result(u.method, u.object_id)]
+
+    def pending(unit: Unit) -> int:
+        return sum(not stores[unit.hand].has_result(unit.method, o) for o in unit.object_ids)
+
+    left = {u: n for u in units if (n := pending(u))}
+    todo = list(left)
     failed: dict[tuple[str, str], str] = {}
+    total = sum(len(u.object_ids) for u in units)
     bar = tqdm(
-        total=len(units),
-        initial=len(units) - len(todo),
+        total=total,
+        initial=total - sum(left.values()),
         desc="bench",
-        unit="unit",
+        unit="object",
         file=progress,
         disable=progress is None,
         dynamic_ncols=True,
     )
-    stage_bars = _stage_bars(todo, progress)
+    stage_bars = _stage_bars(left, progress)
 
     def settle(unit: Unit, error: UserError | None) -> None:
         # A method that cannot run (a missing checkpoint, a hand without keypoints) fails its
         # own rows with the reason; the other methods and every finished unit are kept.
         if error is not None:
             failed.setdefault((unit.hand, unit.method), str(error))
-        bar.update()
+        bar.update(left[unit])
 
     def skip(unit: Unit) -> None:
         # A unit of a method that already failed is not run: its stages leave the bars' totals.
         for stage in ("synthesis", *unit.stages):
-            stage_bars[stage].total -= 1
+            stage_bars[stage].total -= left[unit] if stage != "synthesis" else len(unit.object_ids)
             stage_bars[stage].refresh()
-        bar.update()
+        bar.update(left[unit])
 
     try:
         if config.workers <= 1:
@@ -257,7 +292,7 @@ def run_bench(
                 if (unit.hand, unit.method) in failed:
                     skip(unit)
                     continue
-                bar.set_postfix_str(f"{unit.hand}/{unit.method}/{unit.object_id}")
+                bar.set_postfix_str(f"{unit.hand}/{unit.method}/{_span(unit)}")
                 try:
                     run_unit(
                         unit, spec_of[unit.method], config, str(stores[unit.hand].root), events
@@ -283,7 +318,7 @@ def run_bench(
                     unit = futures[future]
                     try:
                         future.result()
-                        bar.set_postfix_str(f"done {unit.hand}/{unit.method}/{unit.object_id}")
+                        bar.set_postfix_str(f"done {unit.hand}/{unit.method}/{_span(unit)}")
                         settle(unit, None)
                     except UserError as error:
                         settle(unit, error)
@@ -311,16 +346,27 @@ def _spawn():
     return multiprocessing.get_context("spawn")
 
 
-def _stage_bars(todo: list[Unit], progress: TextIO | None) -> dict:
-    """One progress bar (with its own rate and ETA) per stage, over the units that need it."""
+def _span(unit: Unit) -> str:
+    ids = unit.object_ids
+    return ids[0] if len(ids) == 1 else f"{ids[0]}..{ids[-1]} ({len(ids)} objects)"
+
+
+def _stage_bars(left: dict[Unit, int], progress: TextIO | None) -> dict:
+    """One progress bar (with its own rate and ETA) per stage, over the objects that need it
+    (`left`: the objects each unit still has to do; synthesis redoes a unit's whole batch)."""
     from tqdm import tqdm
 
-    names = ["synthesis", *(s for s in STAGES if any(s in u.stages for u in todo))]
+    def total(name: str) -> int:
+        if name == "synthesis":
+            return sum(len(u.object_ids) for u in left)
+        return sum(n for u, n in left.items() if name in u.stages)
+
+    names = ["synthesis", *(s for s in STAGES if any(s in u.stages for u in left))]
     return {
         name: tqdm(
-            total=sum(name == "synthesis" or name in u.stages for u in todo),
+            total=total(name),
             desc=f"  {name}",
-            unit="unit",
+            unit="object",
             file=progress,
             disable=progress is None,
             dynamic_ncols=True,

@@ -6,6 +6,16 @@ parameter, `config`, is annotated with a frozen dataclass, its config type:
     def hull_seeds(hand, obj, n, generator, config: HullSeedConfig) -> Seeds
     def bilevel(hand, obj, seeds, generator, config: BilevelConfig) -> Refined
 
+A refiner marked with `@batches_objects` takes an `ObjectBatch` (the objects under its
+candidates) and one generator per object instead, so candidates of several objects share one
+batch (`sdx.generation.synthesize_many`); a marked seeder takes the objects and returns one
+`Seeds` per object:
+
+    @batches_objects
+    def ground(hand, objects: ObjectBatch, seeds, generators, config: GroundConfig) -> Refined
+    @batches_objects
+    def human_prior_seeds_many(hand, objects, n, generators, config) -> list[Seeds]
+
 The built-in ones are named in `SEEDERS` / `REFINERS`; a plugin names its own as
 "module:function". A spec's config is an instance of that type, or a mapping of values that
 replace the type's defaults; mappings are checked key by key, so a misspelt parameter is an
@@ -25,7 +35,7 @@ from sdx.errors import PluginError
 
 BUILTIN_SEEDERS: dict[str, str] = {
     "hull": "sdx.generation.seeds:hull_seeds",
-    "human_prior": "sdx.generation.human_seeds:human_prior_seeds",
+    "human_prior": "sdx.generation.human_seeds:human_prior_seeds_many",
 }
 """Seeders the core offers to every method, by name."""
 BUILTIN_REFINERS: dict[str, str] = {
@@ -33,6 +43,21 @@ BUILTIN_REFINERS: dict[str, str] = {
     "none": "sdx.generation.refined:no_refinement",
 }
 """Refiners the core offers to every method, by name."""
+
+
+def batches_objects(component: Callable) -> Callable:
+    """Mark a refiner as taking (hand, objects: ObjectBatch, seeds, generators, config), or a
+    seeder as taking (hand, objects: Sequence, n, generators, config) -> list[Seeds]: object g
+    (the candidates `objects.rows(g)` of a refiner) draws its random numbers from
+    `generators[g]` only, so a candidate's result does not depend on the other objects in its
+    batch (beyond a method's own batch statistics)."""
+    component.batches_objects = True
+    return component
+
+
+def takes_object_batches(refiner: Callable) -> bool:
+    """Whether `refiner` was marked with `batches_objects`."""
+    return bool(getattr(refiner, "batches_objects", False))
 
 
 def resolve_component(kind: str, name: str) -> Callable:

@@ -26,11 +26,13 @@ from dataclasses import dataclass
 import torch
 
 from sdx.generation import terms
+from sdx.generation.components import batches_objects
 from sdx.generation.force_closure import ForceClosureMargin
 from sdx.generation.keyframes import make_keyframes
 from sdx.generation.optim import DecayingAdam
 from sdx.generation.refined import Refined
 from sdx.generation.seeds import Seeds
+from sdx.objects.batch import ObjectBatch
 from sdx.transforms import homogeneous, matrix_from_6d, matrix_to_6d
 
 
@@ -86,22 +88,24 @@ def fingertip_groups(hand) -> list[torch.Tensor]:
 
 
 def choose_contacts(points: torch.Tensor, obj, groups: list[torch.Tensor]) -> torch.Tensor:
-    """(B, F) index of the candidate nearest the surface in each fingertip group."""
+    """(B, F) index of the candidate nearest the surface in each fingertip group (`obj`: an
+    object or an `ObjectBatch`)."""
     with torch.no_grad():
         d, _ = obj.sdf(points)
         chosen = [g[d[:, g].abs().argmin(dim=1)] for g in groups]
     return torch.stack(chosen, dim=1)
 
 
+@batches_objects
 def ground(
     hand,
-    obj,
+    objects: ObjectBatch,
     seeds: Seeds,
-    generator: torch.Generator,
+    generators: list[torch.Generator],
     config: GroundConfig | None = None,
 ) -> Refined:
-    """Refine `seeds` on `obj`. Returns the grasp wrist (B,4,4), actuated (B,A), keyframes and the
-    final energy terms per candidate."""
+    """Refine `seeds` on their objects. Returns the grasp wrist (B,4,4), actuated (B,A),
+    keyframes and the final energy terms per candidate."""
     config = config or GroundConfig()
     dtype = hand.dtype
     wrist0, z0 = seeds.wrist.to(dtype), seeds.actuated.to(dtype)
@@ -119,8 +123,8 @@ def ground(
         settle_fraction=config.settle_fraction,
     )
     groups = fingertip_groups(hand)
-    idx = torch.randperm(obj.surface_points.shape[0], generator=generator)[: config.object_points]
-    object_points = obj.surface_points[idx].to(dtype)
+    object_points = objects.surface_samples(config.object_points, generators, dtype)
+    plane = objects.planes()
     batch = torch.arange(len(seeds))[:, None]
     force_closure = ForceClosureMargin(config.fc_margin, config.fc_friction)
     chosen = None
@@ -130,18 +134,18 @@ def ground(
         wrist = homogeneous(matrix_from_6d(r), t)
         state = hand.forward_kinematics(hand.joints_from_actuated(z), wrist)
         if chosen is None or final:
-            chosen = choose_contacts(state.contact_points, obj, groups)
+            chosen = choose_contacts(state.contact_points, objects, groups)
         contacts = state.contact_points[batch, chosen]
-        d, grad = obj.sdf(contacts)
+        d, grad = objects.sdf(contacts)
         normals = torch.nn.functional.normalize(grad, dim=-1)
         # Forces act where the contact would touch: project the candidate onto the surface.
         on_surface = contacts - d[..., None] * normals
         parts = {
             "contact": d.abs().sum(-1),
-            "collision": terms.hand_in_object(hand, state, obj)
+            "collision": terms.hand_in_object(hand, state, objects)
             + terms.object_in_hand(hand, state, object_points),
             "self": terms.self_collision(hand, state),
-            "table": terms.table_penetration(hand, state, getattr(obj, "support_plane", None)),
+            "table": terms.table_penetration(hand, state, plane),
             "fc": force_closure(on_surface, normals),
             "reg": ((z - z0) ** 2).sum(-1) + 100 * ((t - wrist0[:, :3, 3]) ** 2).sum(-1),
         }

@@ -7,12 +7,15 @@ pre-grasp that grounding (or any other refiner) then completes.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 
 from sdx.errors import UserError
-from sdx.generation.seeds import MAX_UPWARD, TABLE_CLEARANCE, Seeds, draw_until_clear
+from sdx.generation.components import batches_objects
+from sdx.generation.seeds import MAX_UPWARD, TABLE_CLEARANCE, Seeds, draw_until_clear_many
 
 
 @dataclass(frozen=True)
@@ -42,6 +45,19 @@ def human_prior_seeds(
 ) -> Seeds:
     """n seeds: prior samples for `obj` (seeded from `generator`), retargeted to the hand; those
     that end in or below the object's table, or approach from below, are redrawn (`table_filter`)."""
+    return human_prior_seeds_many(hand, [obj], n, [generator], config)[0]
+
+
+@batches_objects
+def human_prior_seeds_many(
+    hand,
+    objects: Sequence,
+    n: int,
+    generators: Sequence[torch.Generator],
+    config: HumanPriorSeedConfig | None = None,
+) -> list[Seeds]:
+    """`human_prior_seeds` for each of `objects` (object g from `generators[g]`), with every
+    round's retargeting done as one batch; each object's seeds are those it gets alone."""
     config = config or HumanPriorSeedConfig()
     checkpoint, retarget_steps = config.checkpoint, config.retarget_steps
     from sdx.human import HumanHand
@@ -55,24 +71,34 @@ def human_prior_seeds(
         )
     prior = PriorModel.load(checkpoint) if checkpoint else load_default_prior()
     human = HumanHand(dtype=hand.dtype)
-    # The prior learnt hands around objects standing on a table at z = 0: show it the object as
-    # it rests (the table frame), then bring its hands back into the object frame.
-    resting = _resting_view(obj)
-    object_from_table = torch.linalg.inv(resting.pose)
+    # The prior learnt hands around objects standing on a table at z = 0: show it each object
+    # as it rests (the table frame), then bring its hands back into the object frame.
+    views = [_resting_view(obj) for obj in objects]
 
-    def draw(first: int, count: int) -> Seeds:
-        seed = int(torch.randint(0, 2**31 - 1, (1,), generator=generator))
-        sample = prior.sample(resting, count, seed=seed)
-        wrist = object_from_table.to(sample.wrist) @ sample.wrist
-        keypoints = sample.keypoints @ object_from_table[:3, :3].T.to(sample.keypoints)
-        keypoints = keypoints + object_from_table[:3, 3].to(sample.keypoints)
-        return retarget(
-            hand, keypoints, wrist, sample.angles, human, RetargetConfig(steps=retarget_steps)
+    def draw(requests) -> list[Seeds]:
+        keypoints, wrists, angles = [], [], []
+        for g, _, count in requests:
+            seed = int(torch.randint(0, 2**31 - 1, (1,), generator=generators[g]))
+            sample = prior.sample(views[g], count, seed=seed)
+            object_from_table = torch.linalg.inv(views[g].pose)
+            wrists.append(object_from_table.to(sample.wrist) @ sample.wrist)
+            rotation = object_from_table[:3, :3].T.to(sample.keypoints)
+            keypoints.append(sample.keypoints @ rotation + object_from_table[:3, 3].to(rotation))
+            angles.append(sample.angles)
+        seeds = retarget(
+            hand,
+            torch.cat(keypoints),
+            torch.cat(wrists),
+            None if any(a is None for a in angles) else torch.cat(angles),
+            human,
+            RetargetConfig(steps=retarget_steps),
         )
+        bounds = np.cumsum([0] + [count for _, _, count in requests])
+        return [seeds.rows(slice(a, b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
 
-    return draw_until_clear(
+    return draw_until_clear_many(
         hand,
-        obj,
+        objects,
         n,
         draw,
         config.table_clearance,

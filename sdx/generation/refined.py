@@ -24,6 +24,17 @@ class Refined:
     records: dict[str, torch.Tensor] = field(default_factory=dict)
     """Per-candidate values the refiner wants kept (final energy terms, iterations…)."""
 
+    def rows(self, rows: slice) -> Refined:
+        """The candidates `rows` of this batch (records included)."""
+        return Refined(
+            self.wrist[rows],
+            self.actuated[rows],
+            self.pregrasp_wrist[rows],
+            self.pregrasp_joints[rows],
+            self.squeeze_joints[rows],
+            {k: v[rows] for k, v in self.records.items()},
+        )
+
     @classmethod
     def from_grasps(
         cls, hand, wrist: torch.Tensor, actuated: torch.Tensor, records=None

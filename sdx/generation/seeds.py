@@ -34,6 +34,24 @@ class Seeds:
     def __len__(self) -> int:
         return self.actuated.shape[0]
 
+    def rows(self, rows: slice) -> Seeds:
+        """Seeds `rows` of this batch."""
+        keypoints = self.human_keypoints
+        return Seeds(
+            self.wrist[rows], self.actuated[rows], None if keypoints is None else keypoints[rows]
+        )
+
+    @classmethod
+    def concat(cls, parts: list[Seeds]) -> Seeds:
+        """The seeds of several objects, in order, as one batch."""
+        keypoints = [p.human_keypoints for p in parts]
+        return cls(
+            torch.cat([p.wrist for p in parts]),
+            torch.cat([p.actuated for p in parts]),
+            None if any(k is None for k in keypoints) else torch.cat(keypoints),
+            sum(p.rejected for p in parts),
+        )
+
 
 def palm_center(hand) -> torch.Tensor:
     """(3,) the palm-frame point a grasp is aimed with: the centroid of the palm link's contact
@@ -438,39 +456,92 @@ def draw_until_clear(
     `rejected` counts the candidates dropped before the n-th was accepted. Deterministic for a
     deterministic `draw`. Raises UserError naming the object after `MAX_SEED_ROUNDS` rounds.
     """
-    parts: list[Seeds] = []
-    accepted = drawn = examined = 0
+
+    def draw_each(requests):
+        return [draw(first, count) for _, first, count in requests]
+
+    return draw_until_clear_many(hand, [obj], n, draw_each, clearance, max_upward, what, backoff)[0]
+
+
+def draw_until_clear_many(
+    hand,
+    objects,
+    n: int,
+    draw,
+    clearance: float = TABLE_CLEARANCE,
+    max_upward: float = MAX_UPWARD,
+    what: str = "seeds",
+    backoff: float = 0.0,
+) -> list[Seeds]:
+    """`draw_until_clear` for several objects in lockstep, so each round's draws can share one
+    batch: `draw(requests) -> list[Seeds]` answers requests [(object index, first, count)].
+    Each object's rounds, counts and kept seeds are those `draw_until_clear` gives it alone."""
+    quotas = [_Quota(n) for _ in objects]
     for round_index in range(MAX_SEED_ROUNDS):
-        need = n - accepted
+        requests = [
+            (g, quota.drawn, quota.next_count(round_index))
+            for g, quota in enumerate(quotas)
+            if not quota.full
+        ]
+        if not requests:
+            break
+        for (g, _, count), batch in zip(requests, draw(requests), strict=True):
+            obj = objects[g]
+            if backoff > 0:
+                moved = back_off_from_table(
+                    hand, obj, batch.wrist, batch.actuated, clearance, backoff
+                )
+                if batch.human_keypoints is not None:  # the human pre-grasp moves with its seed
+                    shift = (moved[:, :3, 3] - batch.wrist[:, :3, 3]).to(
+                        batch.human_keypoints.dtype
+                    )
+                    batch.human_keypoints = batch.human_keypoints + shift[:, None]
+                batch.wrist = moved
+            keep = table_filter(hand, obj, batch.wrist, batch.actuated, clearance, max_upward)
+            quotas[g].take(batch, keep, count)
+    for obj, quota in zip(objects, quotas, strict=True):
+        if not quota.full:
+            name = getattr(obj, "id", None) or getattr(obj, "name", "object")
+            raise UserError(
+                f"object {name!r}: only {quota.accepted} of {n} {what} keep "
+                f"{1000 * clearance:g} mm above its table and approach at most {max_upward:g} "
+                f"upward, after {quota.drawn} draws in {MAX_SEED_ROUNDS} rounds; lower "
+                "`table_clearance`, raise `max_upward` or `table_backoff` in the seeder config."
+            )
+    return [quota.seeds() for quota in quotas]
+
+
+class _Quota:
+    """One object's progress toward n seeds that pass the table filter."""
+
+    def __init__(self, n: int):
+        self.n = n
+        self.parts: list[Seeds] = []
+        self.accepted = self.drawn = self.examined = 0
+
+    @property
+    def full(self) -> bool:
+        return self.accepted == self.n
+
+    def next_count(self, round_index: int) -> int:
+        need = self.n - self.accepted
         if round_index == 0:
-            count = need
-        else:
-            share = max(accepted / drawn, 1.0 / 16.0)
-            count = math.ceil(1.25 * need / share) + 4
-        batch = draw(drawn, count)
-        if backoff > 0:
-            moved = back_off_from_table(hand, obj, batch.wrist, batch.actuated, clearance, backoff)
-            if batch.human_keypoints is not None:  # the human pre-grasp moves with its seed
-                shift = (moved[:, :3, 3] - batch.wrist[:, :3, 3]).to(batch.human_keypoints.dtype)
-                batch.human_keypoints = batch.human_keypoints + shift[:, None]
-            batch.wrist = moved
-        keep = table_filter(hand, obj, batch.wrist, batch.actuated, clearance, max_upward)
+            return need
+        share = max(self.accepted / self.drawn, 1.0 / 16.0)
+        return math.ceil(1.25 * need / share) + 4
+
+    def take(self, batch: Seeds, keep: torch.Tensor, count: int) -> None:
+        need = self.n - self.accepted
         index = torch.nonzero(keep).squeeze(-1)[:need]
-        examined += int(index[-1]) + 1 if len(index) == need else count
-        parts.append(_take(batch, index))
-        accepted += len(index)
-        drawn += count
-        if accepted == n:
-            seeds = _concat(parts)
-            seeds.rejected = examined - n
-            return seeds
-    name = getattr(obj, "id", None) or getattr(obj, "name", "object")
-    raise UserError(
-        f"object {name!r}: only {accepted} of {n} {what} keep {1000 * clearance:g} mm above its "
-        f"table and approach at most {max_upward:g} upward, after {drawn} draws in "
-        f"{MAX_SEED_ROUNDS} rounds; lower `table_clearance`, raise `max_upward` or "
-        "`table_backoff` in the seeder config."
-    )
+        self.examined += int(index[-1]) + 1 if len(index) == need else count
+        self.parts.append(_take(batch, index))
+        self.accepted += len(index)
+        self.drawn += count
+
+    def seeds(self) -> Seeds:
+        seeds = _concat(self.parts)
+        seeds.rejected = self.examined - self.n
+        return seeds
 
 
 def _take(seeds: Seeds, index: torch.Tensor) -> Seeds:

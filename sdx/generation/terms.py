@@ -1,8 +1,9 @@
 """Differentiable energy terms shared by the refiners (ground, anneal, bilevel, template).
 
 Every term takes a batch and returns (B,) values; distances in metres. Object geometry comes
-through `obj.sdf(points) -> (distance, gradient)` (positive outside), hand geometry through
-`Hand.signed_distance` and its surface samples.
+through `obj.sdf(points) -> (distance, gradient)` (positive outside), from one object or from an
+`ObjectBatch` (each candidate its own object), hand geometry through `Hand.signed_distance` and
+its surface samples.
 
 The two penetration terms see the whole collision geometry: `object_in_hand` measures object
 samples against the exact primitives, `hand_in_object` queries the object at the collision
@@ -14,6 +15,8 @@ has their cost).
 from __future__ import annotations
 
 import torch
+
+from sdx.objects.batch import ObjectBatch
 
 GAP_QUERY_MARGIN = 0.003
 """A gap point is queried when its bound on the object's distance is below this (m). The slack
@@ -53,7 +56,7 @@ def gap_points_in_object(
     links = state.link_matrices
     pose = links.reshape(-1, 4, 4).index_select(0, batch * links.shape[1] + hand._gap_link[point])
     x = (pose[:, :3, :3] @ hand._gap_xyz[point][:, :, None]).squeeze(-1) + pose[:, :3, 3]
-    d, _ = obj.sdf(x)
+    d, _ = obj.sdf(x, rows=batch) if isinstance(obj, ObjectBatch) else obj.sdf(x)
     return out.index_add(0, batch, smooth_hinge(-d, smoothing))
 
 
@@ -69,9 +72,10 @@ def smooth_hinge(x: torch.Tensor, width: float) -> torch.Tensor:
 def object_in_hand(
     hand, state, object_points: torch.Tensor, smoothing: float = 0.0
 ) -> torch.Tensor:
-    """(B,) Σ over object surface samples (M, 3) of their depth inside the hand, −sdf_hand(y)
-    (m), exact on the collision primitives (`Hand.inside_points`, which skips far pairs without
-    autograd); with `smoothing` (m) > 0 each depth goes through `smooth_hinge`.
+    """(B,) Σ over object surface samples (M, 3), or each candidate's own (B, M, 3), of their
+    depth inside the hand, −sdf_hand(y) (m), exact on the collision primitives
+    (`Hand.inside_points`, which skips far pairs without autograd); with `smoothing` (m) > 0
+    each depth goes through `smooth_hinge`.
 
     The same as relu(−hand.signed_distance(state, points)).sum(-1), gradient included (the min
     over primitives has a gradient only through the primitive a sample lies deepest in).
@@ -94,7 +98,8 @@ def table_penetration(hand, state, plane) -> torch.Tensor:
 
     Exact and analytic: each primitive's lowest point along the plane normal
     (`sdx.objects.support.primitive_heights`), so it is differentiable in the wrist and joints.
-    `state` and `plane` (a `SupportPlane`, e.g. `obj.support_plane`) share the object frame;
+    `state` and `plane` (a `SupportPlane`, e.g. `obj.support_plane`, or a `PlaneBatch`) share
+    the object frame;
     with `plane` None (an object with no table, such as a free-floating test object) it is 0.
     """
     from sdx.objects.support import primitive_heights

@@ -290,7 +290,8 @@ class Hand:
     def inside_points(
         self, state: HandState, points: torch.Tensor
     ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Every (candidate, point) pair where one of points (M, 3) lies inside the hand.
+        """Every (candidate, point) pair where one of points (M, 3), or of each candidate's own
+        points (B, M, 3), lies inside the hand.
 
         Returns batch (N,) and point (N,) indices, the primitive (N,) (a column of
         `primitive_links`) the point lies deepest in, and the exact signed distance (N,) (m,
@@ -301,40 +302,60 @@ class Hand:
         """
         links = state.link_matrices
         points = points.to(links.dtype)
-        batch, count, primitives = links.shape[0], points.shape[0], len(self.primitive_links)
+        own = points.dim() == 3  # each candidate has its own points
+        batch, primitives = links.shape[0], len(self.primitive_links)
+        count = points.shape[-2]
+        flat_points = points.reshape(-1, 3)
         with torch.no_grad():
             poses = links.detach()[:, self._primitive_link] @ self._primitive_origin  # (B, P, 4, 4)
             # ‖c − x‖² − R² for every primitive's bounding sphere and point, as one product:
             # [c, 1, ‖c‖² − R²] · [−2x, ‖x‖², 1].
             centre = poses[..., :3, 3].reshape(-1, 3)
-            ones = centre.new_ones(count, 1)
+            ones = centre.new_ones(len(flat_points), 1)
             lift = (centre * centre).sum(-1) - self._primitive_reach.repeat(batch) ** 2
             rows = torch.cat([centre, ones[:1].expand(len(centre), 1), lift[:, None]], dim=1)
-            columns = torch.cat([-2 * points, (points * points).sum(-1, keepdim=True), ones], 1)
+            columns = torch.cat(
+                [-2 * flat_points, (flat_points * flat_points).sum(-1, keepdim=True), ones], 1
+            )
             # In blocks of about 2 MB: a fresh (B·P, M) table costs more in page faults than in
             # arithmetic, and a block stays in cache between the product and the test.
-            step = max(1, BOUND_BLOCK // count)
-            columns_t = columns.T.contiguous()
-            hits = [
-                (rows[start : start + step] @ columns_t < 0).nonzero()
-                + rows.new_tensor([start, 0], dtype=torch.long)
-                for start in range(0, len(rows), step)
-            ]
-            row, m = torch.cat(hits).unbind(1)  # row = b · P + p
+            if own:
+                rows_b = rows.reshape(batch, primitives, 5)
+                columns_b = columns.reshape(batch, count, 5).transpose(1, 2)
+                step = max(1, BOUND_BLOCK // (count * primitives))
+                hits = [
+                    (rows_b[start : start + step] @ columns_b[start : start + step] < 0).nonzero()
+                    + rows.new_tensor([start, 0, 0], dtype=torch.long)
+                    for start in range(0, batch, step)
+                ]
+                b_hit, p_hit, m = torch.cat(hits).unbind(1)
+                row = b_hit * primitives + p_hit
+                point_row = b_hit * count + m  # row of the pair's point in flat_points
+            else:
+                step = max(1, BOUND_BLOCK // count)
+                columns_t = columns.T.contiguous()
+                hits = [
+                    (rows[start : start + step] @ columns_t < 0).nonzero()
+                    + rows.new_tensor([start, 0], dtype=torch.long)
+                    for start in range(0, len(rows), step)
+                ]
+                row, m = torch.cat(hits).unbind(1)  # row = b · P + p
+                point_row = m
             # Exact distances of the near pairs, through each pair's world-to-primitive map
             # [Rᵀ | −Rᵀ t] (index_select on flat rows: far faster than a 2-index gather).
             rotation_t = poses[..., :3, :3].transpose(-1, -2)
             inverse = torch.cat([rotation_t, -rotation_t @ poses[..., :3, 3:]], dim=-1)
-            homogeneous = torch.cat([points, ones], dim=1)
+            homogeneous = torch.cat([flat_points, ones], dim=1)
             local = torch.einsum(
                 "nij,nj->ni",
                 inverse.reshape(-1, 3, 4).index_select(0, row),
-                homogeneous.index_select(0, m),
+                homogeneous.index_select(0, point_row),
             )
             p = row % primitives
             distance = self._local_sdf(local, p)
             inside = distance < 0
-            row, p, m, distance = row[inside], p[inside], m[inside], distance[inside]
+            row, p, m, point_row = row[inside], p[inside], m[inside], point_row[inside]
+            distance = distance[inside]
             b = torch.div(row, primitives, rounding_mode="floor")
             # A point inside two primitives (a capsule's cylinder and end sphere) keeps the deeper.
             order = torch.argsort(distance)
@@ -346,12 +367,12 @@ class Hand:
                 0, pair, torch.arange(len(pair), device=row.device), "amin"
             )
             keep = order[first]
-            b, p, m = b[keep], p[keep], m[keep]
+            b, p, m, point_row = b[keep], p[keep], m[keep], point_row[keep]
         frame = links.reshape(-1, 4, 4).index_select(
             0, b * links.shape[1] + self._primitive_link[p]
         )
         pose = frame @ self._primitive_origin.index_select(0, p)
-        x = points.index_select(0, m)
+        x = flat_points.index_select(0, point_row)
         local = ((x - pose[:, :3, 3])[:, None, :] @ pose[:, :3, :3]).squeeze(1)
         return b, m, p, self._local_sdf(local, p)
 

@@ -34,87 +34,155 @@ def _node_positions(grid: SDFGrid) -> np.ndarray:
 
 
 class _GridTensors:
-    """The grid's arrays as torch tensors on one device and dtype, laid out for gathering.
+    """One or more grids' arrays as torch tensors on one device and dtype, laid out for gathering.
 
     Each node stores its first-order model d_i + g_i.(x - x_i) as the plane c_i + g_i.(x - o),
-    o the grid origin, so that blending the corner models is a trilinear interpolation of the
+    o its grid's origin, so that blending the corner models is a trilinear interpolation of the
     four channels (c, g) followed by one dot product with the query point.
+
+    Several grids (the objects of a batch of candidates) are stacked: their node planes and
+    cell tables are concatenated, and every per-grid constant is a table row, gathered per query
+    by its grid index. With one grid the rows broadcast and nothing is gathered.
     """
 
-    def __init__(self, grid: SDFGrid, device: torch.device, dtype: torch.dtype):
-        shape = grid.coarse_nodes.shape[:3]
-        nodes = np.concatenate(
-            [grid.coarse_nodes.reshape(-1, 4)] + [pool.reshape(-1, 4) for pool in grid.brick_pools]
-        ).astype(np.float64)
-        planes = nodes.copy()
-        planes[:, 0] = nodes[:, 0] - (nodes[:, 1:] * _node_positions(grid)).sum(-1)
-        self.planes = torch.as_tensor(planes, device=device, dtype=dtype)  # (M, 4)
-        self.brick_of_cell = torch.as_tensor(
-            grid.brick_of_cell.reshape(-1), device=device, dtype=torch.int64
-        )
-        self.origin = torch.as_tensor(grid.origin, device=device, dtype=dtype)
-        self.spacing = grid.coarse_spacing
-        self.upper = torch.tensor([n - 1 - 1e-4 for n in shape], device=device, dtype=dtype)
-        self.cell_strides = [(shape[1] - 1) * (shape[2] - 1), shape[2] - 1, 1]
-        self.coarse_strides = [shape[1] * shape[2], shape[2], 1]
-        # Per pool: first brick number, refine factor, nodes per brick, first row in `planes`.
-        counts = grid.brick_counts
-        factors = grid.refine_factors or (1,)
-        first_brick = np.concatenate([[0], np.cumsum(counts)[:-1]]) if counts else np.zeros(1)
+    def __init__(self, grids: list[SDFGrid], device: torch.device, dtype: torch.dtype):
+        factors = grids[0].refine_factors or (1,)
+        if any((g.refine_factors or (1,)) != factors for g in grids):
+            raise ValueError("stacked SDF grids must share their refine factors")
         sizes = np.array([(r + 1) ** 3 for r in factors])
-        first_row = (
-            int(np.prod(shape))
-            + np.concatenate([[0], np.cumsum(np.array(counts) * sizes[: len(counts)])[:-1]])
-            if counts
-            else np.array([int(np.prod(shape))])
-        )
-        self.pool_starts = torch.as_tensor(first_brick[1:], device=device, dtype=torch.int64)
-        self.first_brick = torch.as_tensor(first_brick, device=device, dtype=torch.int64)
-        self.factor = torch.as_tensor(factors, device=device, dtype=torch.int64)
-        self.brick_size = torch.as_tensor(sizes, device=device, dtype=torch.int64)
-        self.first_row = torch.as_tensor(first_row, device=device, dtype=torch.int64)
+        planes, brick_tables = [], []
+        origin, spacing, upper, cell_strides, coarse_strides = [], [], [], [], []
+        cell_offset, row_offset, pool_starts, first_brick, first_row = [], [], [], [], []
+        rows = cells = 0
+        for grid in grids:
+            shape = grid.coarse_nodes.shape[:3]
+            nodes = np.concatenate(
+                [grid.coarse_nodes.reshape(-1, 4)]
+                + [pool.reshape(-1, 4) for pool in grid.brick_pools]
+            ).astype(np.float64)
+            plane = nodes.copy()
+            plane[:, 0] = nodes[:, 0] - (nodes[:, 1:] * _node_positions(grid)).sum(-1)
+            planes.append(plane)
+            brick_tables.append(grid.brick_of_cell.reshape(-1))
+            origin.append(grid.origin)
+            spacing.append(grid.coarse_spacing)
+            upper.append([n - 1 - 1e-4 for n in shape])
+            cell_strides.append([(shape[1] - 1) * (shape[2] - 1), shape[2] - 1, 1])
+            coarse_strides.append([shape[1] * shape[2], shape[2], 1])
+            cell_offset.append(cells)
+            row_offset.append(rows)
+            # Per pool: first brick number and first row in `planes`.
+            counts = np.zeros(len(factors), dtype=np.int64)
+            counts[: len(grid.brick_counts)] = grid.brick_counts
+            starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+            pool_starts.append(starts[1:])
+            first_brick.append(starts)
+            first_row.append(
+                rows + int(np.prod(shape)) + np.concatenate([[0], np.cumsum(counts * sizes)[:-1]])
+            )
+            rows += len(plane)
+            cells += grid.brick_of_cell.size
+
+        def table(values, kind=dtype):
+            return torch.as_tensor(np.asarray(values), device=device, dtype=kind)
+
+        self.grids = len(grids)
+        self.planes = table(np.concatenate(planes))  # (M, 4)
+        self.brick_of_cell = table(np.concatenate(brick_tables), torch.int64)
+        # Per grid (G rows): origin and upper cell bound (G, 3), spacing (G,), strides (G, 3),
+        # offsets of its cells and nodes in the stacked tables (G,), pool layout (G, pools).
+        self.origin = table(origin)
+        self.spacing = table(spacing)
+        self.upper = table(upper)
+        self.cell_strides = table(cell_strides, torch.int64)
+        self.coarse_strides = table(coarse_strides, torch.int64)
+        self.cell_offset = table(cell_offset, torch.int64)
+        self.row_offset = table(row_offset, torch.int64)
+        self.pool_starts = table(pool_starts, torch.int64).reshape(len(grids), -1)
+        self.first_brick = table(first_brick, torch.int64)
+        self.first_row = table(first_row, torch.int64)
+        self.factor = table(factors, torch.int64)
+        self.brick_size = table(sizes, torch.int64)
+
+    def per_point(self, grid: torch.Tensor | None) -> dict[str, torch.Tensor]:
+        """The per-grid constants for queries of `grid` (P,) (None: the only grid), each with
+        the point index last, (k, P) or (P,), or broadcastable to it."""
+        if grid is None:
+            if self.grids != 1:
+                raise ValueError("queries of stacked SDF grids need a grid index per point")
+            return {
+                "origin": self.origin[0][:, None],
+                "spacing": self.spacing[0],
+                "upper": self.upper[0][:, None],
+                "cell_strides": self.cell_strides[0][:, None],
+                "coarse_strides": self.coarse_strides[0][:, None],
+                "cell_offset": self.cell_offset[0],
+                "row_offset": self.row_offset[0],
+                "pool_starts": self.pool_starts[0][:, None],
+            }
+        return {
+            "origin": self.origin[grid].T,
+            "spacing": self.spacing[grid],
+            "upper": self.upper[grid].T,
+            "cell_strides": self.cell_strides[grid].T,
+            "coarse_strides": self.coarse_strides[grid].T,
+            "cell_offset": self.cell_offset[grid],
+            "row_offset": self.row_offset[grid],
+            "pool_starts": self.pool_starts[grid].T,
+        }
 
 
 def _evaluate(
-    tensors: _GridTensors, points: torch.Tensor, hessian: bool = False
+    tensors: _GridTensors,
+    points: torch.Tensor,
+    hessian: bool = False,
+    grid: torch.Tensor | None = None,
 ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor | None]:
     """Distance (P,), its gradient (P, 3) and, if asked, the gradient's Jacobian (3, 3, P) at
-    points (P, 3); no autograd graph is built.
+    points (P, 3), point p in grid `grid[p]` of stacked tensors (None: the only grid); no
+    autograd graph is built.
 
     The Jacobian is the Hessian of the returned distance: entry [k, j] is d gradient_k / d x_j,
     exact for the piecewise interpolant (cell faces, where the gradient jumps, are ignored) and
     exactly symmetric. Works on (3, P) and (channels, corners, P) tensors with the point index
     innermost and contiguous: small trailing dimensions are slow in torch on a CPU.
     """
-    h = tensors.spacing
-    local = (points - tensors.origin).T.contiguous()  # (3, P) metres from the grid origin
+    own = tensors.per_point(grid)
+    h = own["spacing"]
+    local = (points - own["origin"].T).T.contiguous()  # (3, P) metres from the grid origin
     scaled = local / h
-    clamped = torch.minimum(torch.clamp(scaled, min=0.0), tensors.upper[:, None])
+    clamped = torch.minimum(torch.clamp(scaled, min=0.0), own["upper"])
     cell_float = clamped.floor()
     frac = clamped - cell_float
     cell = cell_float.long()
-    cs = tensors.cell_strides
-    brick = tensors.brick_of_cell[cell[0] * cs[0] + cell[1] * cs[1] + cell[2]]
+    cs = own["cell_strides"]
+    brick = tensors.brick_of_cell[
+        own["cell_offset"] + cell[0] * cs[0] + cell[1] * cs[1] + cell[2] * cs[2]
+    ]
     refined = brick >= 0
 
     # Which pool each brick is in, and that pool's layout; unrefined cells act as r = 1.
     pool = torch.zeros_like(brick)
-    for start in tensors.pool_starts:
+    for start in own["pool_starts"]:
         pool += (brick >= start).long()
+    if grid is None:
+        first_brick, first_row = tensors.first_brick[0][pool], tensors.first_row[0][pool]
+    else:
+        first_brick, first_row = tensors.first_brick[grid, pool], tensors.first_row[grid, pool]
     r = torch.where(refined, tensors.factor[pool], 1)
     side = r + 1
     fine = frac * r
     fine_cell_float = torch.minimum(fine.floor(), (r - 1).to(fine.dtype))
     t = fine - fine_cell_float  # (3, P) position inside the (fine) cell, in [0, 1]
     fine_cell = fine_cell_float.long()
-    ks = tensors.coarse_strides
+    ks = own["coarse_strides"]
     brick_base = (
-        tensors.first_row[pool]
-        + (brick - tensors.first_brick[pool]) * tensors.brick_size[pool]
+        first_row
+        + (brick - first_brick) * tensors.brick_size[pool]
         + (fine_cell[0] * side + fine_cell[1]) * side
         + fine_cell[2]
     )
-    coarse_base = cell[0] * ks[0] + cell[1] * ks[1] + cell[2]
+    coarse_base = own["row_offset"] + cell[0] * ks[0] + cell[1] * ks[1] + cell[2] * ks[2]
     base = torch.where(refined, brick_base, coarse_base)
     stride_x = torch.where(refined, side * side, ks[0])
     stride_y = torch.where(refined, side, ks[1])
@@ -219,10 +287,10 @@ class _GridSDFFunction(torch.autograd.Function):
     """
 
     @staticmethod
-    def forward(ctx, points: torch.Tensor, tensors: _GridTensors):  # type: ignore[override]
-        distance, gradient, _ = _evaluate(tensors, points)
+    def forward(ctx, points: torch.Tensor, tensors: _GridTensors, grid: torch.Tensor | None):  # type: ignore[override]
+        distance, gradient, _ = _evaluate(tensors, points, grid=grid)
         ctx.save_for_backward(points, gradient)
-        ctx.tensors = tensors
+        ctx.tensors, ctx.grid = tensors, grid
         ctx.set_materialize_grads(False)
         return distance, gradient
 
@@ -234,37 +302,54 @@ class _GridSDFFunction(torch.autograd.Function):
         if grad_distance is not None:
             grad_points = grad_distance[:, None] * gradient
         if grad_gradient is not None:
-            _, _, jacobian = _evaluate(ctx.tensors, points, hessian=True)  # (3, 3, P)
+            _, _, jacobian = _evaluate(ctx.tensors, points, True, ctx.grid)  # (3, 3, P)
             # d loss / d x_j = sum_k d loss / d gradient_k * d gradient_k / d x_j.
             through = (grad_gradient.T[:, None] * jacobian).sum(0).T
             grad_points = through if grad_points is None else grad_points + through
-        return grad_points, None
+        return grad_points, None, None
 
 
 class GridSDF:
-    """Callable signed distance of one object: `field(points) -> (distance, gradient)`.
+    """Callable signed distance of one object, or of several stacked:
+    `field(points) -> (distance, gradient)`, or `field(points, grid)` with the grid of each point.
 
     Both outputs are differentiable w.r.t. points through torch autograd: the backward uses
     the analytic gradient for the distance and the analytic Hessian (symmetric, computed in the
     backward only when the gradient output is used) for the gradient. Second-order autograd
     through the backward is not supported. Without grad, nothing extra is computed.
+
+    Stacked grids (one per object of a batch of candidates, `sdx.objects.ObjectBatch`) answer
+    in one pass what separate fields would, to the last bit: each query reads only its grid.
     """
 
-    def __init__(self, grid: SDFGrid):
-        self.grid = grid
+    def __init__(self, grid: SDFGrid | list[SDFGrid]):
+        self.grids = list(grid) if isinstance(grid, (list, tuple)) else [grid]
+        if not self.grids:
+            raise ValueError("GridSDF needs at least one grid")
         self._tensors: dict[tuple[torch.device, torch.dtype], _GridTensors] = {}
+
+    @property
+    def grid(self) -> SDFGrid:
+        """The grid of a single-object field."""
+        if len(self.grids) != 1:
+            raise AttributeError("a stacked GridSDF has several grids; see .grids")
+        return self.grids[0]
 
     def _tensors_for(self, device: torch.device, dtype: torch.dtype) -> _GridTensors:
         key = (device, dtype)
         if key not in self._tensors:
-            self._tensors[key] = _GridTensors(self.grid, device, dtype)
+            self._tensors[key] = _GridTensors(self.grids, device, dtype)
         return self._tensors[key]
 
-    def __call__(self, points: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def __call__(
+        self, points: torch.Tensor, grid: torch.Tensor | None = None
+    ) -> tuple[torch.Tensor, torch.Tensor]:
         """Signed distance and its gradient.
 
         Args:
             points: (..., 3) metres in the object frame; float32 or float64, any device.
+            grid: for stacked grids, which grid each point is in: an int tensor broadcastable
+                to points.shape[:-1] (e.g. (B, 1) for points (B, K, 3)); None with one grid.
         Returns:
             distance (...) metres, positive outside; gradient (..., 3).
         """
@@ -275,9 +360,11 @@ class GridSDF:
         batch_shape = points.shape[:-1]
         flat = points.reshape(-1, 3)
         tensors = self._tensors_for(flat.device, flat.dtype)
+        if grid is not None:
+            grid = torch.broadcast_to(grid.to(flat.device), batch_shape).reshape(-1)
         if flat.requires_grad and torch.is_grad_enabled():
-            distance, gradient = _GridSDFFunction.apply(flat, tensors)
+            distance, gradient = _GridSDFFunction.apply(flat, tensors, grid)
         else:
             with torch.no_grad():
-                distance, gradient, _ = _evaluate(tensors, flat)
+                distance, gradient, _ = _evaluate(tensors, flat, grid=grid)
         return distance.reshape(batch_shape), gradient.reshape(*batch_shape, 3)

@@ -233,7 +233,8 @@ def primitive_heights(hand, state, plane: SupportPlane) -> torch.Tensor:
     Args:
         hand: a `sdx.hands.Hand`.
         state: its `HandState` (B configurations) in the plane's frame (the object frame).
-        plane: the support plane in that frame.
+        plane: the support plane in that frame (a `SupportPlane`), or one per configuration
+            (`sdx.objects.batch.PlaneBatch`).
     """
     import torch
 
@@ -242,8 +243,10 @@ def primitive_heights(hand, state, plane: SupportPlane) -> torch.Tensor:
     columns = []
     for group in hand.primitive_groups:
         poses = state.primitive_poses(group)  # (B, P, 4, 4)
-        centre = poses[..., :3, 3] @ normal - offset  # (B, P)
-        local = poses[..., :3, :3].transpose(-1, -2) @ normal  # n in each primitive's frame
+        centre = (poses[..., None, :3, 3] @ normal[..., None])[..., 0, 0] - offset  # (B, P)
+        local = (poses[..., :3, :3].transpose(-1, -2) @ normal[..., None])[
+            ..., 0
+        ]  # n, primitive frame
         size = group.size.to(dtype)
         if group.kind == "sphere":
             reach = size[:, 0].expand_as(centre)

@@ -24,7 +24,7 @@ cost, by stage (`grasp_contact_strategy`, progress p = k / iterations):
 **Squeeze** = 2 · grasp − pregrasp joints, wrist at the grasp (BODex
 `example_grasp/plan_batch_env.py`). docs/methods.md has every value with its source line.
 
-    >>> refined = bilevel(hand, obj, hull_seeds(hand, obj, 64, g, spec.seeder_config), g, spec.refiner_config)
+    >>> batch = synthesize(hand, obj, get_plugin("sdx.generators", "bodex"), n=64)
 """
 
 from __future__ import annotations
@@ -34,12 +34,13 @@ from dataclasses import dataclass
 import torch
 
 from sdx.generation import terms
+from sdx.generation.components import batches_objects
 from sdx.generation.optim import GroupNormalizedDescent
 from sdx.generation.refined import Refined
 from sdx.generation.seeds import Seeds
 from sdx.hands.config import HUMAN_FINGERS
-from sdx.objects.geometry import obb_half_diagonal, object_centre
-from sdx.objects.support import primitive_heights, support_plane_of
+from sdx.objects.batch import ObjectBatch
+from sdx.objects.support import primitive_heights
 from sdx.transforms import homogeneous, matrix_from_6d, matrix_to_6d
 from sdx_gen_bodex.contact_qp import UNIT_FORCES, ContactForceQP, pressure_constraints
 
@@ -214,11 +215,12 @@ def contact_frames(normals: torch.Tensor) -> torch.Tensor:
 
 
 def grasp_matrix(
-    points: torch.Tensor, normals: torch.Tensor, centre: torch.Tensor, length: float
+    points: torch.Tensor, normals: torch.Tensor, centre: torch.Tensor, length
 ) -> torch.Tensor:
     """(B, 6, 3n) grasp matrix of contact points (B, n, 3) with outward normals (B, n, 3):
     per contact, the wrench [a; (p − centre) / length × a] of each frame axis a (BODex
-    `grasp_energy/base.py`: torques about the centre of gravity over half the OBB diagonal)."""
+    `grasp_energy/base.py`: torques about the centre of gravity over half the OBB diagonal);
+    `centre` (3,) or (B, 1, 3) and `length` (m, a float or (B, 1, 1)) per candidate's object."""
     frames = contact_frames(normals)  # (B, n, 3, 3)
     arm = ((points - centre) / length)[..., None].expand_as(frames)
     torques = torch.linalg.cross(arm, frames, dim=-2)
@@ -301,12 +303,12 @@ def joint_bound_cost(actuated, lower, upper, fraction: float) -> torch.Tensor:
 class _Problem:
     """The upper-level cost of one batch: the pose, the contacts, the staged terms."""
 
-    def __init__(self, hand, obj, config: BilevelConfig, object_points: torch.Tensor):
-        self.hand, self.obj, self.config = hand, obj, config
+    def __init__(self, hand, objects: ObjectBatch, config: BilevelConfig, object_points):
+        self.hand, self.obj, self.config = hand, objects, config
         dtype = hand.dtype
         self.object_points = object_points
-        self.centre = object_centre(obj, dtype)
-        self.length = obb_half_diagonal(obj)
+        self.centre = objects.centres(dtype)  # (B, 1, 3)
+        self.length = objects.half_diagonals(dtype)  # (B, 1, 1)
         self.pads, self.tip_links, fingers = fingertip_pads(hand)
         constraints = pressure_constraints(
             len(self.pads),
@@ -326,8 +328,7 @@ class _Problem:
         sphere_links = [hand.links[i] for i in hand._sphere_link.tolist()]
         self.on_tip = torch.tensor([link in tips for link in sphere_links])
         self.self_activation = rest_activation(hand, config.self_activation)
-        plane = support_plane_of(obj)
-        self.plane = plane
+        self.plane = objects.planes()
         # Each fingertip link's surface samples, for its point nearest the object.
         link_index = [hand.links.index(link) for link in self.tip_links]
         self.tip_link_index = torch.tensor(link_index, dtype=torch.long)
@@ -491,14 +492,15 @@ class _Problem:
         return gradient
 
 
+@batches_objects
 def bilevel(
     hand,
-    obj,
+    objects: ObjectBatch,
     seeds: Seeds,
-    generator: torch.Generator,
+    generators: list[torch.Generator],
     config: BilevelConfig | None = None,
 ) -> Refined:
-    """Refine `seeds` on `obj` by BODex's bilevel optimisation.
+    """Refine `seeds` on their objects by BODex's bilevel optimisation.
 
     Returns the grasp (the last iterate: wrist (B, 4, 4), actuated (B, A)), the pregrasp (the
     iterate at the last stage's start), the squeeze joints 2 · grasp − pregrasp (B, dof), and
@@ -508,8 +510,8 @@ def bilevel(
     """
     config = config or BilevelConfig()
     dtype = hand.dtype
-    pick = torch.randperm(obj.surface_points.shape[0], generator=generator)[: config.object_points]
-    problem = _Problem(hand, obj, config, obj.surface_points[pick].to(dtype))
+    object_points = objects.surface_samples(config.object_points, generators, dtype)
+    problem = _Problem(hand, objects, config, object_points)
     wrist0 = seeds.wrist.to(dtype)
     x = torch.cat(
         [wrist0[:, :3, 3], matrix_to_6d(wrist0[:, :3, :3]), seeds.actuated.to(dtype)], dim=1

@@ -17,6 +17,7 @@ from sdx_gen_bodex.bilevel import (
 from sdx.generation.optim import GroupNormalizedDescent
 from sdx.generation.seeds import hull_seeds
 from sdx.hands import load_hand
+from sdx.objects.batch import ObjectBatch
 from sdx.registry import get_plugin
 from sdx.testing import AnalyticBall as Ball
 from sdx.transforms import matrix_to_6d
@@ -90,12 +91,16 @@ def short_run(xhand, ball):
     generator = torch.Generator().manual_seed(0)
     seeds = hull_seeds(xhand, ball, 4, generator, SEEDER)
     config = BilevelConfig(iterations=60, object_points=128)
-    return seeds, config, bilevel(xhand, ball, seeds, generator, config)
+    return (
+        seeds,
+        config,
+        bilevel(xhand, ObjectBatch.single(ball, len(seeds)), seeds, [generator], config),
+    )
 
 
 def test_a_short_run_lowers_the_qp_error(xhand, ball, short_run):
     seeds, config, refined = short_run
-    problem = _Problem(xhand, ball, config, ball.surface_points[:128])
+    problem = _Problem(xhand, ObjectBatch.single(ball, 4), config, ball.surface_points[:128])
     x = torch.cat([seeds.wrist[:, :3, 3], matrix_to_6d(seeds.wrist[:, :3, :3]), seeds.actuated], 1)
     with torch.no_grad():
         grasp = problem.grasp(problem.state(x))
@@ -125,7 +130,13 @@ def test_the_pregrasp_is_the_pose_where_the_last_stage_starts(xhand, ball, monke
     monkeypatch.setattr(_Problem, "gradient", gradient)
     generator = torch.Generator().manual_seed(1)
     seeds = hull_seeds(xhand, ball, 2, generator, SEEDER)
-    refined = bilevel(xhand, ball, seeds, generator, BilevelConfig(iterations=20, object_points=64))
+    refined = bilevel(
+        xhand,
+        ObjectBatch.single(ball, len(seeds)),
+        seeds,
+        [generator],
+        BilevelConfig(iterations=20, object_points=64),
+    )
     stages = [stage for stage, _ in seen]
     assert stages == [0] * 11 + [1] * 4 + [2] * 5  # progress k / 20 against 0.6 and 0.8
     first_last_stage = seen[15][1]

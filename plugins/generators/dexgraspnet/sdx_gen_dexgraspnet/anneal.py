@@ -46,13 +46,13 @@ Terms (sdx's hand model stands in for DexGraspNet's Shadow meshes and capsules):
   table): the depth of the hand's collision primitives below the object's support plane (m),
   weight `table_weight`. Zero for an object that declares no support plane.
 
-Batch statistics: the RMSProp statistic is the mean over this call's whole batch, which in sdx
-is one object (`synthesize` runs one object per call); DexGraspNet's generate_grasps.py pools
-2 objects × 500 grasps per optimiser (main.py: 5 × 128). `records["rmsprop_group_size"]` says
-how many candidates shared the statistic. No pregrasp or squeeze is made, so those follow the
-baseline rule (DESIGN.md §4).
+Batch statistics: the RMSProp statistic is the mean over this call's whole batch, every object
+in it pooled (`synthesize_many` refines several objects in one batch); DexGraspNet's
+generate_grasps.py pools 2 objects × 500 grasps per optimiser (main.py: 5 × 128).
+`records["rmsprop_group_size"]` says how many candidates shared the statistic. No pregrasp or
+squeeze is made, so those follow the baseline rule (DESIGN.md §4).
 
-    >>> refined = anneal(hand, obj, hull_seeds(hand, obj, 64, g, spec.seeder_config), g, spec.refiner_config)
+    >>> batches = synthesize_many(hand, objects, get_plugin("sdx.generators", "dexgraspnet"), n=8)
 """
 
 from __future__ import annotations
@@ -62,11 +62,11 @@ from dataclasses import dataclass
 import torch
 
 from sdx.generation import terms
+from sdx.generation.components import batches_objects
 from sdx.generation.refined import Refined
 from sdx.generation.seeds import Seeds
 from sdx.metrics.energy import DexGraspNetWeights, force_closure_energy, joint_limit_energy
-from sdx.objects.geometry import object_centre
-from sdx.objects.support import support_plane_of
+from sdx.objects.batch import ObjectBatch
 from sdx.transforms import homogeneous, matrix_from_6d, matrix_to_6d
 from sdx_gen_dexgraspnet.contacts import dexgraspnet_contact_candidates
 
@@ -159,7 +159,8 @@ def dexgraspnet_energy_terms(
 ) -> dict[str, torch.Tensor]:
     """The DexGraspNet energy of hand poses (B, 9 + A) = [t, 6D rotation, actuated] with contacts
     contact_index (B, 4) into `hand.contact_links`, on object surface samples (M, 3), torques
-    about `centre` (3,), and the table `plane` (a `SupportPlane` or None).
+    about `centre` ((3,) or per candidate (B, 1, 3)), and the table `plane` (a `SupportPlane`,
+    a `PlaneBatch` or None); `obj` is an object or an `ObjectBatch`.
 
     Returns {"fc", "distance", "penetration", "self_penetration", "joints", "table", "total"},
     each (B,).
@@ -190,14 +191,18 @@ def dexgraspnet_energy_terms(
     return parts
 
 
+@batches_objects
 def anneal(
     hand,
-    obj,
+    objects: ObjectBatch,
     seeds: Seeds,
-    generator: torch.Generator,
+    generators: list[torch.Generator],
     config: AnnealConfig | None = None,
 ) -> Refined:
-    """Anneal `seeds` on `obj` with DexGraspNet's energy and schedule (module docstring).
+    """Anneal `seeds` on their objects with DexGraspNet's energy and schedule (module docstring).
+
+    Every random draw is made per object from its own generator; the RMSProp statistic is the
+    mean over the whole batch, all objects pooled, as DexGraspNet pools its objects.
 
     Returns the grasps (wrist (B, 4, 4), actuated (B, A), joints clamped to their limits), the
     baseline pregrasp/squeeze keyframes and records, each (B, ...): the final energy and its
@@ -211,22 +216,25 @@ def anneal(
     dtype = hand.dtype
     batch = len(seeds)
     candidates = dexgraspnet_contact_candidates(hand, config.contact_links)
-    pick = torch.randperm(obj.surface_points.shape[0], generator=generator)[: config.object_points]
-    object_points = obj.surface_points[pick].to(dtype)
-    centre = object_centre(obj).to(dtype)
-    plane = support_plane_of(obj)
+    object_points = objects.surface_samples(config.object_points, generators, dtype)
+    centre = objects.centres(dtype)
+    plane = objects.planes()
+    contacts, options = config.contacts, len(candidates)
+
+    def draw(make) -> torch.Tensor:
+        return torch.cat([make(n, g) for n, g in zip(objects.counts, generators, strict=True)])
 
     wrist0 = seeds.wrist.to(dtype)
     pose = torch.cat(
         [wrist0[:, :3, 3], matrix_to_6d(wrist0[:, :3, :3]), seeds.actuated.to(dtype)], dim=1
     )
     # Indices into `candidates` (DexGraspNet's 0..139), drawn uniformly (initializations.py).
-    choice = torch.randint(len(candidates), (batch, config.contacts), generator=generator)
+    choice = draw(lambda n, g: torch.randint(options, (n, contacts), generator=g))
 
     def evaluate(x: torch.Tensor, index: torch.Tensor):
         x = x.detach().requires_grad_(True)
         parts = dexgraspnet_energy_terms(
-            hand, obj, x, candidates[index], object_points, centre, config, plane
+            hand, objects, x, candidates[index], object_points, centre, config, plane
         )
         (gradient,) = torch.autograd.grad(parts["total"].sum(), x)
         return {k: v.detach() for k, v in parts.items()}, gradient
@@ -245,14 +253,15 @@ def anneal(
         proposal = pose - step_size_at(k, config) * gradient / (
             square_average.sqrt() + config.rmsprop_epsilon
         )
-        switch = torch.rand(batch, config.contacts, generator=generator) < config.switch_probability
-        redrawn = torch.randint(len(candidates), (batch, config.contacts), generator=generator)
+        switch = draw(lambda n, g: torch.rand(n, contacts, generator=g))
+        switch = switch < config.switch_probability
+        redrawn = draw(lambda n, g: torch.randint(options, (n, contacts), generator=g))
         proposal_choice = torch.where(switch, redrawn, choice)
         new_parts, new_gradient = evaluate(proposal, proposal_choice)
 
         # accept_step (utils/optimizer.py L93-120)
         chance = torch.exp((parts["total"] - new_parts["total"]) / temperature_at(k, config))
-        accept = torch.rand(batch, generator=generator, dtype=dtype) < chance
+        accept = draw(lambda n, g: torch.rand(n, generator=g, dtype=dtype)) < chance
         pose = torch.where(accept[:, None], proposal, pose)
         gradient = torch.where(accept[:, None], new_gradient, gradient)
         choice = torch.where(accept[:, None], proposal_choice, choice)

@@ -14,6 +14,7 @@ from sdx.errors import UserError
 from sdx.generation import synthesize
 from sdx.generation.seeds import hull_seeds
 from sdx.hands import load_hand
+from sdx.objects.batch import ObjectBatch
 from sdx.registry import get_plugin
 from sdx.testing import AnalyticBall as Ball
 
@@ -41,7 +42,7 @@ def test_anneal_lowers_the_dexgraspnet_energy(xhand, spec):
     # The source's periods unscaled: these 120 iterations are its first 120, which carry the hand
     # from the seeds' 0.4 m in (a compressed 120-iteration schedule moves it only ~0.1 m).
     config = AnnealConfig(iterations=120, schedule_iterations=120, checkpoints=4, object_points=256)
-    refined = anneal(xhand, ball, seeds, generator, config)
+    refined = anneal(xhand, ObjectBatch.single(ball, len(seeds)), seeds, [generator], config)
     mean = refined.records["energy_checkpoints"].mean(0)  # (5,) at iterations 0, 30, 60, 90, 120
     assert mean.shape == (5,)
     assert torch.all(mean[1:] <= mean[:-1]), mean
@@ -90,7 +91,7 @@ def test_a_rejected_candidate_keeps_its_state(xhand, spec):
     seeds = hull_seeds(xhand, ball, 16, generator, spec.seeder_config)
     # At T → 0 only proposals that lower the energy pass; ±0 gives exp(-inf) = 0 for the others.
     config = AnnealConfig(iterations=1, starting_temperature=1e-30, object_points=256)
-    refined = anneal(xhand, ball, seeds, generator, config)
+    refined = anneal(xhand, ObjectBatch.single(ball, len(seeds)), seeds, [generator], config)
     rejected = refined.records["acceptance_rate"] == 0
     assert 0 < int(rejected.sum()) < 16  # the test sees both outcomes
     assert torch.allclose(refined.wrist[rejected], seeds.wrist[rejected], atol=1e-5)
