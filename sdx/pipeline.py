@@ -1,8 +1,10 @@
 """The synth stage as a work loop over objects: seeds → refine → metrics → run store.
 
-One (method, object) pair is one work unit; its result file is written atomically, so a killed
-run resumed with the same options recomputes only what is missing and gives exactly the
-results of an uninterrupted run (every unit draws from its own derived seed).
+Objects are synthesized in fixed runs of consecutive objects, about `batch_candidates`
+candidates per refinement batch (`synthesize_many`); each (method, object) result file is
+written atomically, so a killed run resumed with the same options recomputes only the runs
+with missing objects and gives exactly the results of an uninterrupted run (every object
+draws from its own derived seed, and the runs do not depend on what is missing).
 """
 
 from __future__ import annotations
@@ -32,6 +34,9 @@ class SynthJob:
     """Only the first `limit` objects of the set."""
     admit: str | None = None
     """Simulator plugin of the admission gate run on each unit after its metrics (None: no gate)."""
+    batch_candidates: int = 256
+    """Candidates per synthesis batch: objects are refined ⌊batch_candidates / n⌋ (at least 1)
+    at a time."""
 
 
 @dataclass
@@ -50,7 +55,7 @@ def run_synth(
 ) -> SynthSummary:
     from tqdm import tqdm
 
-    from sdx.generation import synthesize
+    from sdx.generation import synthesize_many
     from sdx.hands import load_hand
     from sdx.metrics.evaluate import evaluate_batch
     from sdx.objects import load_object_set
@@ -80,26 +85,39 @@ def run_synth(
         simulator, arm = load_simulator(job.admit), load_ur5e()
     summary = SynthSummary()
     bar = tqdm(
-        objects,
+        total=len(objects),
         desc=f"{job.method} on {hand.name}",
         unit="object",
         file=progress,
         disable=progress is None,
     )
-    for entry in bar:
-        if store.has_result(spec.name, entry.id):
-            batch = store.read_result(spec.name, entry.id)
-            summary.rows.append(_row(entry.id, batch, "resumed"))
+    step = max(1, job.batch_candidates // job.n)
+    for first in range(0, len(objects), step):
+        run = objects[first : first + step]
+        if all(store.has_result(spec.name, e.id) for e in run):
+            for entry in run:
+                batch = store.read_result(spec.name, entry.id)
+                summary.rows.append(_row(entry.id, batch, "resumed"))
+            bar.update(len(run))
             continue
-        obj = entry.load()
+        loaded = [entry.load() for entry in run]
         start = time.perf_counter()
-        batch = synthesize(hand, obj, spec, job.n, job.seed)
-        evaluate_batch(hand, obj, batch)
-        if simulator is not None:
-            admit_batch(hand, obj, batch, simulator, arm)
-        batch.meta["time_total_s"] = time.perf_counter() - start
-        store.write_result(batch)
-        summary.rows.append(_row(entry.id, batch, "done"))
+        batches = synthesize_many(hand, loaded, spec, job.n, job.seed)
+        share = (time.perf_counter() - start) / len(run)
+        for obj, batch in zip(loaded, batches, strict=True):
+            if store.has_result(spec.name, obj.id):
+                summary.rows.append(_row(obj.id, store.read_result(spec.name, obj.id), "resumed"))
+                bar.update()
+                continue
+            begun = time.perf_counter()
+            evaluate_batch(hand, obj, batch)
+            if simulator is not None:
+                admit_batch(hand, obj, batch, simulator, arm)
+            batch.meta["time_total_s"] = share + time.perf_counter() - begun
+            store.write_result(batch)
+            summary.rows.append(_row(obj.id, batch, "done"))
+            bar.update()
+    bar.close()
     if simulator is not None:
         write_funnel(store)
     return summary

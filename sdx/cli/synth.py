@@ -37,10 +37,18 @@ def add_parser(subparsers) -> None:
         "lift) with simulator SIM (sapien when SIM is left out); see `sdx admit`",
     )
     p.add_argument(
+        "--batch",
+        type=int,
+        default=256,
+        metavar="N",
+        help="candidates per refinement batch: objects are refined N // --n at a time (default "
+        "256); it changes results only through a method's own batch statistics (DexGraspNet)",
+    )
+    p.add_argument(
         "--threads",
         type=int,
         default=1,
-        help="torch threads (default 1: the batches are small, extra threads mostly add overhead)",
+        help="torch threads (default 1)",
     )
     p.set_defaults(func=run)
 
@@ -56,6 +64,8 @@ def run(args) -> int:
         raise UserError(f"--limit must be positive, got {args.limit}.")
     if args.threads <= 0:
         raise UserError(f"--threads must be positive, got {args.threads}.")
+    if args.batch <= 0:
+        raise UserError(f"--batch must be a positive number of candidates, got {args.batch}.")
     torch.set_num_threads(args.threads)
     job = SynthJob(
         hand=args.hand,
@@ -65,6 +75,7 @@ def run(args) -> int:
         seed=args.seed,
         limit=args.limit,
         admit=args.admit,
+        batch_candidates=args.batch,
     )
     summary = run_synth(job, args.out, resume=args.resume, progress=sys.stderr)
     print(summary.table())
