@@ -6,6 +6,7 @@ import math
 
 import torch
 
+from sdx.generation import terms
 from sdx.generation.force_closure import ForceClosureMargin, project_capped_simplex
 from sdx.generation.optim import DecayingAdam
 from sdx.metrics.force_closure import force_closure_q1
@@ -75,3 +76,32 @@ def test_decaying_adam_reaches_its_final_step_size_and_settles():
     assert optimizer.scale(0) == 1.0
     assert math.isclose(optimizer.scale(90), 0.3) and math.isclose(optimizer.scale(99), 0.3)
     assert 0.3 < optimizer.scale(45) < 1.0
+
+
+def test_self_collision_sums_every_overlapping_pair_with_its_gradient():
+    # The sparse term (cdist without autograd, then the overlapping pairs) against the dense
+    # definition Σ_{i<j, may collide} relu(r_i + r_j − ‖c_i − c_j‖), value and gradient.
+    from sdx.hands import load_hand
+
+    hand = load_hand("xhand", dtype=torch.float64)
+    generator = torch.Generator().manual_seed(0)
+    span = hand.actuated_upper - hand.actuated_lower
+    z = hand.actuated_lower + span * torch.rand(
+        64, hand.actuated_dof, generator=generator, dtype=hand.dtype
+    )
+
+    def dense(hand, state):
+        c, r = state.sphere_centers, hand.sphere_radii
+        overlap = r[:, None] + r[None, :] - torch.cdist(c, c)
+        return torch.relu(overlap * hand.sphere_pair_mask).sum(dim=(1, 2))
+
+    values = []
+    for term in (terms.self_collision, dense):
+        joints = z.clone().requires_grad_(True)
+        value = term(hand, hand.forward_kinematics(hand.joints_from_actuated(joints), None))
+        value.sum().backward()
+        values.append((value.detach(), joints.grad))
+    (sparse, sparse_grad), (reference, reference_grad) = values
+    assert (reference > 1e-4).sum() >= 4  # random closures make the fingers overlap
+    torch.testing.assert_close(sparse, reference, rtol=1e-9, atol=1e-12)
+    torch.testing.assert_close(sparse_grad, reference_grad, rtol=1e-7, atol=1e-9)

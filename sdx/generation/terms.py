@@ -87,10 +87,21 @@ def object_in_hand(
 
 
 def self_collision(hand, state) -> torch.Tensor:
-    """(B,) Σ over sphere pairs on links that may collide of their overlap r_i + r_j − ‖c_i − c_j‖ (m)."""
-    c = state.sphere_centers
-    overlap = hand.sphere_radii[:, None] + hand.sphere_radii[None, :] - torch.cdist(c, c)
-    return torch.relu(overlap * hand.sphere_pair_mask).sum(dim=(1, 2))
+    """(B,) Σ over sphere pairs on links that may collide of their overlap r_i + r_j − ‖c_i − c_j‖ (m).
+
+    Most pairs are apart: all distances come from one cdist without autograd, and only the
+    overlapping (candidate, pair) entries are measured again with it (the dense cdist with its
+    backward took a quarter of a grounding step at batch 512).
+    """
+    centres = state.sphere_centers
+    reach = hand.sphere_pair_reach  # (K, K) r_i + r_j, −inf for pairs that may not collide
+    with torch.no_grad():
+        batch, i, j = (torch.cdist(centres, centres) < reach).nonzero(as_tuple=True)
+    flat = centres.reshape(-1, 3)
+    rows = batch * centres.shape[1]
+    offset = flat.index_select(0, rows + i) - flat.index_select(0, rows + j)
+    overlap = reach[i, j] - torch.linalg.vector_norm(offset, dim=-1)
+    return centres.new_zeros(state.batch_size).index_add(0, batch, torch.relu(overlap))
 
 
 def table_penetration(hand, state, plane) -> torch.Tensor:
