@@ -53,6 +53,7 @@ class SynthSummary:
 def run_synth(
     job: SynthJob, out, resume: bool = False, progress: TextIO | None = None
 ) -> SynthSummary:
+    import torch
     from tqdm import tqdm
 
     from sdx.generation import synthesize_many
@@ -114,6 +115,7 @@ def run_synth(
             if simulator is not None:
                 admit_batch(hand, obj, batch, simulator, arm)
             batch.meta["time_total_s"] = share + time.perf_counter() - begun
+            batch.meta["torch_threads"] = torch.get_num_threads()
             store.write_result(batch)
             summary.rows.append(_row(obj.id, batch, "done"))
             bar.update()

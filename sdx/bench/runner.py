@@ -195,6 +195,7 @@ def run_unit(
         # The object's share of the batch's synthesis, and its own stages.
         share = (synthesized - start) * len(batch) / sum(len(b) for b in batches)
         batch.meta["time_total_s"] = share + time.perf_counter() - begun
+        batch.meta["torch_threads"] = torch.get_num_threads()
         store.write_result(batch)
     return unit, time.perf_counter() - start
 
