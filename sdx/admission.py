@@ -1,6 +1,6 @@
 """The admission gate: which grasps a real arm-hand system can execute, A = A_coll ∧ A_FC ∧ A_IK ∧ A_lift.
 
-Per candidate of a `GraspBatch` (DESIGN.md §1, §4), in order, each stage only on the survivors
+Per candidate of a `GraspBatch` (docs/design.md §1, §4), in order, each stage only on the survivors
 of the stages before it:
 
 | stage | passes when | records |
@@ -69,7 +69,7 @@ class AdmissionConfig:
 
     max_penetration: float = CONTACT_THRESHOLD
     """A_coll: deepest hand/object interpenetration allowed at the grasp keyframe (m). 2 mm, the
-    contact band of DESIGN.md §4: a point up to 2 mm inside counts as touching, deeper is collision."""
+    contact band of docs/design.md §4: a point up to 2 mm inside counts as touching, deeper is collision."""
     reach: ReachConfig = field(default_factory=ReachConfig)
     """A_IK settings (5 mm / 0.05 rad, 4 waypoints per segment, 5 mm arm clearance)."""
     scene: TableScene = field(default_factory=TableScene)
@@ -407,7 +407,7 @@ PAPER_FUNNEL = {
     "ik_valid": "82.3% IK-valid among grounded candidates",
     "lift_admitted": "65.8% lift-admitted among grounded candidates",
 }
-"""SynManDex's funnel (facts/anchors.md), printed beside ours, labelled as the paper's."""
+"""SynManDex's funnel (arXiv 2606.09798), printed beside ours, labelled as the paper's."""
 
 
 def funnel_counts(records: Mapping[str, np.ndarray]) -> dict[str, int]:

@@ -30,13 +30,13 @@ from sdx.transforms import homogeneous, matrix_to_quaternion, quaternion_to_matr
 
 FORMAT_VERSION = 1
 PREGRASP_SCALE = 0.9
-"""Baselines without a pregrasp use 0.9 × the grasp joints (DESIGN.md §4)."""
+"""Baselines without a pregrasp use 0.9 × the grasp joints (docs/design.md §4)."""
 SQUEEZE_SCALE = 1.1
-"""Baselines without a squeeze use 1.1 × the grasp joints, clamped (DESIGN.md §4)."""
+"""Baselines without a squeeze use 1.1 × the grasp joints, clamped (docs/design.md §4)."""
 
 
 def baseline_keyframes(joints, lower, upper):
-    """(pregrasp, squeeze) joints by DESIGN.md §4's rule for methods that make neither:
+    """(pregrasp, squeeze) joints by docs/design.md §4's rule for methods that make neither:
     0.9 × and 1.1 × the grasp joints, clamped into [lower, upper]; torch tensors or numpy arrays."""
     clamp = torch.clamp if isinstance(joints, torch.Tensor) else np.clip
     return clamp(PREGRASP_SCALE * joints, lower, upper), clamp(SQUEEZE_SCALE * joints, lower, upper)

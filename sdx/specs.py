@@ -67,7 +67,7 @@ class SimulatorSpec:
 
 @dataclass(frozen=True)
 class GeneratorSpec:
-    """A grasp-synthesis method: a named composition of a seeder and a refiner (DESIGN.md §2).
+    """A grasp-synthesis method: a named composition of a seeder and a refiner (docs/design.md §2).
 
     The configs are checked when the spec is made, that is when its plugin loads: a config
     given as a mapping becomes the component's config type, and a key that type lacks is a

@@ -27,7 +27,7 @@ def arm():
 
 
 def test_zero_configuration_matches_universal_robots(arm):
-    # facts/arm_and_human.md: tool0 at (-0.8172, -0.2329, 0.0628) in UR's `base` frame, which is
+    # docs/sources.md (UR5e): tool0 at (-0.8172, -0.2329, 0.0628) in UR's `base` frame, which is
     # base_link turned by pi about z.
     tool = arm.forward_kinematics(torch.zeros(1, 6, dtype=torch.float64))[0]
     assert torch.allclose(

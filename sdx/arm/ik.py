@@ -38,9 +38,9 @@ class IKConfig:
     max_step: float = 0.4
     """Largest joint change in one iteration (rad); keeps steps inside the linear region."""
     position_tolerance: float = 0.005
-    """Position error that counts as reached (m); DESIGN.md section 4: 5 mm."""
+    """Position error that counts as reached (m); docs/design.md §4: 5 mm."""
     orientation_tolerance: float = 0.05
-    """Orientation error that counts as reached (rad); DESIGN.md section 4: 0.05 rad."""
+    """Orientation error that counts as reached (rad); docs/design.md §4: 0.05 rad."""
     retry_rounds: int = 2
     """Extra rounds of fresh random seeds for targets that no seed reached (count)."""
 

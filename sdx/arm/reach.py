@@ -1,6 +1,6 @@
 """A_IK: can the arm carry the hand through a candidate's keyframes, within limits and collision-free?
 
-DESIGN.md section 4: the arm (UR5e) reaches the pregrasp, grasp and lift wrist poses within joint
+docs/design.md §4: the arm (UR5e) reaches the pregrasp, grasp and lift wrist poses within joint
 limits, position error <= 5 mm, orientation error <= 0.05 rad, and the arm is collision-free with
 the table and the object. Here the keyframe poses are joined by straight-line waypoints, every
 waypoint is solved by IK seeded from the previous one, so a passing candidate comes with a joint
@@ -31,7 +31,7 @@ class ReachConfig:
     """Settings of the A_IK check."""
 
     ik: IKConfig = field(default_factory=IKConfig)
-    """Solver settings (tolerances 5 mm / 0.05 rad as DESIGN.md section 4)."""
+    """Solver settings (tolerances 5 mm / 0.05 rad as docs/design.md §4)."""
     segment_waypoints: int = 4
     """Waypoints solved between consecutive keyframes, the later keyframe included (count)."""
     max_joint_step: float = 0.6

@@ -66,7 +66,7 @@ class GroundConfig:
     fc_margin: float = 0.1
     """ε: the axis wrench every direction must reach with unit total normal force (Q1 ≥ ε/√6)."""
     fc_friction: float = 0.5
-    """μ of L_FC: the friction the FC metric uses (DESIGN.md §4)."""
+    """μ of L_FC: the friction the FC metric uses (docs/design.md §4)."""
     w_reg: float = 0.05
     """Weight of ‖q − q_init‖² over actuated joints (rad²) and wrist position (m², ×100)."""
     reselect: int = 25

@@ -39,7 +39,7 @@ class Refined:
     def from_grasps(
         cls, hand, wrist: torch.Tensor, actuated: torch.Tensor, records=None
     ) -> Refined:
-        """Keyframes by the baseline rule for methods that make no pregrasp or squeeze (DESIGN.md §4)."""
+        """Keyframes by the baseline rule for methods that make no pregrasp or squeeze (docs/design.md §4)."""
         pregrasp, squeeze = baseline_keyframes(
             hand.joints_from_actuated(actuated), hand.lower, hand.upper
         )

@@ -1,7 +1,7 @@
 """Grasp metrics: penetration, contacts, force closure (exact Q1 and QP form), energies, diversity.
 
 Every table compares methods through these functions, so each one states its definition,
-units and parameters (DESIGN.md §4) in its docstring. They work on plain tensors and arrays —
+units and parameters (docs/design.md §4) in its docstring. They work on plain tensors and arrays —
 contact points (B, C, 3), outward object normals (B, C, 3), validity masks (B, C), signed
 distances as values or callables — so they do not depend on the hand or object classes;
 `sdx.metrics.evaluate.evaluate_grasps` wires them to a `Hand` and an object.

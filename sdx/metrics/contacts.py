@@ -1,6 +1,6 @@
 """Which hand contact candidates touch the object, per finger and per fingertip.
 
-Definitions (DESIGN.md §4; the open choices made here are stated in each docstring):
+Definitions (docs/design.md §4; the open choices made here are stated in each docstring):
 
 - a contact candidate is *in contact* when |sdf_object| <= 2 mm at it;
 - per-finger contact distance: the smallest |sdf| over the finger's candidates (m);
@@ -23,7 +23,7 @@ import numpy as np
 import torch
 
 CONTACT_THRESHOLD = 0.002
-"""A candidate touches when |sdf| <= this (m), DESIGN.md §4."""
+"""A candidate touches when |sdf| <= this (m), docs/design.md §4."""
 REQUIRED_FINGERTIP_CONTACTS = 3
 """A grasp counts towards "Contact %" with at least this many fingertip contacts."""
 

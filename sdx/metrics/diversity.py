@@ -1,4 +1,4 @@
-"""Diversity of a set of grasps (DESIGN.md §4).
+"""Diversity of a set of grasps (docs/design.md §4).
 
 - Joint diversity (GenDexGrasp): the standard deviation of each joint angle over the grasps
   (population std, ddof = 0), averaged over joints, in radians. Higher is more diverse.

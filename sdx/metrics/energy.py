@@ -1,6 +1,6 @@
 """The DexGraspNet energy (Wang et al. 2023), term by term, differentiable in torch.
 
-    E = E_fc + 100 E_dis + 100 E_pen + 10 E_spen + E_joints           (DESIGN.md §4)
+    E = E_fc + 100 E_dis + 100 E_pen + 10 E_spen + E_joints           (docs/design.md §4)
 
 - E_fc = ||G n||^2 with G = [G_1 ... G_n], G_i = [I_3; [p_i]x] (6 x 3), n the stacked contact
   normals: the net force sum_i n_i and net torque sum_i p_i x n_i of unit normal forces, which
@@ -30,7 +30,7 @@ SELF_PENETRATION_DISTANCE = 0.02
 
 @dataclass(frozen=True)
 class DexGraspNetWeights:
-    """Weights of the DexGraspNet energy terms (dimensionless), DESIGN.md §4."""
+    """Weights of the DexGraspNet energy terms (dimensionless), docs/design.md §4."""
 
     force_closure: float = 1.0
     """Weight of E_fc."""

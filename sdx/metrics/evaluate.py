@@ -5,7 +5,7 @@ This is the one place the plain-tensor metrics meet the hand and object classes:
     >>> records = evaluate_grasps(hand, obj, joints, wrist)      # dict of (B,) numpy arrays
     >>> evaluate_batch(hand, obj, batch)                          # same, stored in batch.records
 
-What is computed for each candidate (definitions in DESIGN.md §4 and the metric modules):
+What is computed for each candidate (definitions in docs/design.md §4 and the metric modules):
 
 | record | unit | definition |
 |---|---|---|
@@ -70,7 +70,7 @@ from sdx.objects.support import primitive_heights, support_plane_of
 
 @dataclass(frozen=True)
 class EvaluationConfig:
-    """Parameters of `evaluate_grasps` (DESIGN.md §4 values by default)."""
+    """Parameters of `evaluate_grasps` (docs/design.md §4 values by default)."""
 
     contact_threshold: float = CONTACT_THRESHOLD
     """A candidate is in contact when abs(sdf) <= this (m)."""
@@ -256,7 +256,7 @@ TABLE_CAPTION = (
     "the contacts' mean distance from their centroid); QP = max over +-x +-y +-z of "
     "min_f |G f + w|^2, 0 when every force is resisted."
 )
-"""Caption stating the rules behind the summary figures (DESIGN.md asks tables to say them)."""
+"""Caption stating the rules behind the summary figures (docs/design.md asks tables to say them)."""
 
 
 def summarize(

@@ -1,6 +1,6 @@
 """Exact force-closure quality Q_FC (the Ferrari–Canny Q1), batched.
 
-Definition (DESIGN.md §4). With W the primitive wrenches of a grasp (`sdx.metrics.wrenches`),
+Definition (docs/design.md §4). With W the primitive wrenches of a grasp (`sdx.metrics.wrenches`),
 
     Q_FC = min_{||w|| = 1}  max_{f in cone, ||f||_1 <= 1}  w^T G f  =  min_{||w|| = 1} max(0, max_k w^T g_k),
 
@@ -102,8 +102,8 @@ def force_closure_q1(
         points: (B, C, 3) contact points (m).
         normals: (B, C, 3) outward object normals at the contacts (forces push along -n).
         mask: (B, C) bool, True for real contacts; None = all real.
-        friction: friction coefficient mu; DESIGN.md default 0.5.
-        num_edges: friction-cone edges; DESIGN.md: 8.
+        friction: friction coefficient mu; docs/design.md default 0.5.
+        num_edges: friction-cone edges; docs/design.md: 8.
         torque_origin: (B, 3) torque reference (m); None = contact centroid.
 
     Returns:

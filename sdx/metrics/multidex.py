@@ -1,6 +1,6 @@
 """MultiDex / GenDexGrasp quantities: the object contact map and the `dfc` force-closure value.
 
-Contact map (DESIGN.md §4, GenDexGrasp eq. for the aligned distance):
+Contact map (docs/design.md §4, GenDexGrasp eq. for the aligned distance):
 
     D(v_o, H) = min_{v_h in H} exp(gamma (1 - <(v_o - v_h) / ||v_o - v_h||, n_o>)) ||v_o - v_h||,
     C(v_o, H) = 1 - 2 (sigmoid(D) - 0.5)                       in (0, 1], 1 where the hand touches,
@@ -24,7 +24,7 @@ import torch
 from sdx.metrics.energy import grasp_matrix
 
 CONTACT_MAP_GAMMA = 1.0
-"""The gamma of the aligned distance (DESIGN.md §4)."""
+"""The gamma of the aligned distance (docs/design.md §4)."""
 
 
 def aligned_distance(

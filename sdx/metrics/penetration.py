@@ -1,6 +1,6 @@
 """Penetration depths between hand and object, and of the hand into itself.
 
-Definitions (DESIGN.md §4), at the grasp keyframe, all depths in metres (reports show mm):
+Definitions (docs/design.md §4), at the grasp keyframe, all depths in metres (reports show mm):
 
 - hand into object: max over hand surface samples x of -sdf_object(x), clipped at 0;
 - object into hand: max over object surface samples y of -sdf_hand(y), clipped at 0;
@@ -27,7 +27,7 @@ from collections.abc import Callable
 import torch
 
 PENETRATION_REPORT_THRESHOLD = 0.001
-"""Candidates deeper than this (m) are counted in reports (DESIGN.md §4: 1 mm)."""
+"""Candidates deeper than this (m) are counted in reports (docs/design.md §4: 1 mm)."""
 
 
 def _values(distance_or_sdf, points: torch.Tensor | None) -> torch.Tensor:

@@ -1,13 +1,13 @@
 """Force closure in QP form (BODex, DexGraspBench) and a differentiable surrogate for optimization.
 
-Definition (DESIGN.md §4). For each unit external wrench w_e, the residual
+Definition (docs/design.md §4). For each unit external wrench w_e, the residual
 
     r_e = min_{f in cone} || G f + w_e ||^2 = min_{lam >= 0} || W^T lam + w_e ||^2,
 
 W (K, 6) the primitive wrenches of `sdx.metrics.wrenches` (8-edge cones with unit normal
 component, torques divided by the characteristic length) and lam >= 0 the edge coefficients.
 The cone is unbounded (no force limit), so r_e = 0 exactly when the hand can resist -w_e:
-with the six forces +-x +-y +-z ("forces", DESIGN.md) zero residuals mean every force can be
+with the six forces +-x +-y +-z ("forces", docs/design.md) zero residuals mean every force can be
 resisted; with all twelve +-e_i ("wrenches") zero residuals are equivalent to force closure.
 Residuals are dimensionless (squared wrench units) and at most ||w_e||^2 = 1.
 
@@ -48,7 +48,7 @@ import torch
 from sdx.metrics.wrenches import DEFAULT_FRICTION, DEFAULT_NUM_EDGES, _as_numpy, primitive_wrenches
 
 EXTERNAL_FORCES = np.concatenate([np.eye(6)[:3], -np.eye(6)[:3]])
-"""(6, 6) unit external forces +x +y +z -x -y -z (no torque), DESIGN.md §4."""
+"""(6, 6) unit external forces +x +y +z -x -y -z (no torque), docs/design.md §4."""
 EXTERNAL_WRENCHES = np.concatenate([np.eye(6), -np.eye(6)])
 """(12, 6) all unit axis wrenches; zero residual on all of them <=> force closure."""
 ZERO_RESIDUAL = 1e-6
@@ -130,7 +130,7 @@ def force_closure_qp(
         normals: (B, C, 3) outward object normals (forces push along -n).
         mask: (B, C) bool real contacts; None = all.
         friction: mu; num_edges: cone edges; torque_origin: (B, 3) or None (contact centroid).
-        external: "forces" (the six +-x +-y +-z of DESIGN.md), "wrenches" (all twelve) or (E, 6).
+        external: "forces" (the six +-x +-y +-z of docs/design.md), "wrenches" (all twelve) or (E, 6).
         settings: solver settings.
         skip: see `qp_residual_from_wrenches`.
 

@@ -6,7 +6,7 @@ Everything here works on plain arrays so the metrics do not depend on a hand or 
 - outward object normals at them `(B, C, 3)` (a contact pushes along -n, into the object);
 - a validity mask `(B, C)` for grasps with fewer real contacts than slots.
 
-Conventions (DESIGN.md §4, with the choices it leaves open made here):
+Conventions (docs/design.md §4, with the choices it leaves open made here):
 
 - The friction cone of each contact is linearised with `num_edges` edges
   `f_ij = -n_i + mu (cos t_j u_i + sin t_j v_i)`, t_j = 2 pi j / num_edges. Each edge has a
@@ -31,11 +31,11 @@ import numpy as np
 import torch
 
 DEFAULT_FRICTION = 0.5
-"""Friction coefficient mu of Q_FC unless a table says otherwise (DESIGN.md §4)."""
+"""Friction coefficient mu of Q_FC unless a table says otherwise (docs/design.md §4)."""
 DEFAULT_NUM_EDGES = 8
-"""Edges of the linearised friction cone (DESIGN.md §4)."""
+"""Edges of the linearised friction cone (docs/design.md §4)."""
 DEFAULT_CONTACT_DISTANCE = 0.005
-"""A contact candidate within this distance (m) of the surface takes part in Q_FC (DESIGN.md §4)."""
+"""A contact candidate within this distance (m) of the surface takes part in Q_FC (docs/design.md §4)."""
 
 
 def _as_numpy(x) -> np.ndarray:
@@ -72,7 +72,7 @@ def contact_centroid(points: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
 def characteristic_length(points, mask=None):
     """Mean distance (m) of the valid contacts from their centroid: (B, C, 3), (B, C) -> (B,).
 
-    This is the length that divides torques in the primitive wrenches (DESIGN.md §4).
+    This is the length that divides torques in the primitive wrenches (docs/design.md §4).
     """
     numpy_in = not isinstance(points, torch.Tensor)
     points = _as_tensor(points)
@@ -198,7 +198,7 @@ def grasp_contacts(
         normals: (B, C, 3) outward object normals at them.
         distance: (B, C) signed distance (m) of each candidate to the object.
         link_index: (C,) int, which link each candidate belongs to.
-        threshold: a candidate takes part when |distance| <= threshold (m); DESIGN.md: 5 mm.
+        threshold: a candidate takes part when |distance| <= threshold (m); docs/design.md: 5 mm.
 
     Returns:
         points (B, L, 3), unit normals (B, L, 3) and mask (B, L) as numpy arrays, L = number of

@@ -18,7 +18,7 @@ from sdx.errors import ConfigError, UserError
 from sdx.simulation.collision import excluded_link_pairs
 
 MASS_CAP = 0.1
-"""Object mass cap (kg): mass = min(0.1 kg, rho V), DESIGN.md section 4."""
+"""Object mass cap (kg): mass = min(0.1 kg, rho V), docs/design.md §4."""
 DEFAULT_DENSITY = 1000.0
 """Object density (kg/m^3) when the object set gives none: that of water."""
 
@@ -223,7 +223,7 @@ class GraspKeyframes:
     ) -> GraspKeyframes:
         """Keyframes from grasp poses wrist (B, 4, 4) and joints (B, dof).
 
-        Methods without pregrasp or squeeze get `sdx.grasp.baseline_keyframes` (DESIGN.md §4);
+        Methods without pregrasp or squeeze get `sdx.grasp.baseline_keyframes` (docs/design.md §4);
         the wrist stays at the grasp pose.
         """
         from sdx.grasp import baseline_keyframes

@@ -1,7 +1,7 @@
 """Verdicts computed from simulated trajectories (never from grasp metrics).
 
 Lift (UltraDexGrasp): y = 1[max over t >= t_lift of (z_t - z_0) > tau_z], tau_z = 0.1 m.
-Disturbance tests (DESIGN.md section 4): MultiDex (6 pushes, < 2 cm), DexGraspNet (6 gravity
+Disturbance tests (docs/design.md §4): MultiDex (6 pushes, < 2 cm), DexGraspNet (6 gravity
 directions, contact persists), DexGraspBench (6 forces of 10 m, < 5 cm and < 15 degrees).
 """
 

@@ -50,7 +50,7 @@ Batch statistics: the RMSProp statistic is the mean over this call's whole batch
 in it pooled (`synthesize_many` refines several objects in one batch); DexGraspNet's
 generate_grasps.py pools 2 objects × 500 grasps per optimiser (main.py: 5 × 128).
 `records["rmsprop_group_size"]` says how many candidates shared the statistic. No pregrasp or
-squeeze is made, so those follow the baseline rule (DESIGN.md §4).
+squeeze is made, so those follow the baseline rule (docs/design.md §4).
 
     >>> batches = synthesize_many(hand, objects, get_plugin("sdx.generators", "dexgraspnet"), n=8)
 """

@@ -187,7 +187,7 @@ class GraspCheck:
     within_limits: np.ndarray
     """bool, every actuated joint inside its limits."""
     penetration: np.ndarray
-    """m, deepest hand/object interpenetration both ways (DESIGN.md §4's definition)."""
+    """m, deepest hand/object interpenetration both ways (docs/design.md §4's definition)."""
     self_penetration: np.ndarray
     """m, `Hand.self_penetration`."""
     table_penetration: np.ndarray

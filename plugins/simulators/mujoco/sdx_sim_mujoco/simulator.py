@@ -1,6 +1,6 @@
 """MuJoCo simulator for sdx: the DexGraspBench disturbance protocol, and the floating-hand lift.
 
-DexGraspBench protocol (DESIGN.md section 4, as in BODex's benchmark): timestep 0.004 s,
+DexGraspBench protocol (docs/design.md §4, as in BODex's benchmark): timestep 0.004 s,
 implicitfast integrator, elliptic friction cones, condim 4, friction (0.6 sliding, 0.02 torsional),
 impratio 10, two no-slip iterations, gravity off. The hand's root hangs from a mocap body through
 a weld; its joints are position actuators. For each of the six directions +-x +-y +-z, from the
