@@ -124,3 +124,13 @@ def test_new_refuses_bad_names_and_existing_folders(tmp_path, capsys):
     (tmp_path / "taken").mkdir()
     code, err = run_cli(capsys, "hands", "new", "taken", "--out", str(tmp_path))
     assert code == 2 and "already exists" in err
+
+
+def test_a_urdf_given_as_a_hand_says_how_to_make_one(tiny_hand, capsys):
+    urdf = tiny_hand.parent / "hand.urdf"
+    code = main(["hands", "check", str(urdf)])
+    out = capsys.readouterr().out
+    assert code == 1
+    assert "is a URDF, not a hand.yaml" in out and f"sdx hands new NAME --urdf {urdf}" in out
+    code, err = run_cli(capsys, "hands", "show", str(urdf))
+    assert code == 2 and "sdx hands new NAME --urdf" in err and "Traceback" not in err

@@ -208,11 +208,21 @@ class _Reader:
         return value
 
 
+def _looks_like_xml(path: Path) -> bool:
+    with path.open("rb") as f:
+        return f.read(256).lstrip().startswith(b"<")
+
+
 def load_hand_config(path: str | Path) -> HandConfig:
     """Read and validate a hand.yaml and the URDF it names."""
     path = Path(path).expanduser().resolve()
     if not path.is_file():
         raise ConfigError(f"hand file {path} does not exist; give the path of a hand.yaml.")
+    if path.suffix.lower() in (".urdf", ".xacro", ".xml") or _looks_like_xml(path):
+        raise ConfigError(
+            f"{path} is a URDF, not a hand.yaml; make a hand from it with "
+            f"`sdx hands new NAME --urdf {path}`, then check the hand.yaml that writes."
+        )
     try:
         raw = yaml.safe_load(path.read_text())
     except yaml.YAMLError as error:
