@@ -44,7 +44,7 @@ def add_parser(subparsers) -> None:
 
 
 def run_list(args) -> int:
-    from sdx.hands import Hand, load_hand_config
+    from sdx.hands import load_hand_config
     from sdx.registry import find_plugins, load_record
 
     rows, records = [], []
@@ -54,12 +54,14 @@ def run_list(args) -> int:
         try:
             if len(found) > 1:
                 raise UserError("provided by " + " and ".join(r.distribution for r in found))
-            hand = Hand(load_hand_config(load_record(record).config))
+            # The validated config is enough to count joints (`sdx hands check` builds the
+            # kinematic chain); it keeps the listing fast.
+            config = load_hand_config(load_record(record).config)
             item = {
                 "name": name,
-                "dof": hand.dof,
-                "actuated": hand.actuated_dof,
-                "fingers": len(hand.config.fingers),
+                "dof": len(config.movable_joints),
+                "actuated": len(config.movable_joints) - len(config.coupling),
+                "fingers": len(config.fingers),
                 "source": source,
                 "status": "ok",
             }

@@ -92,7 +92,7 @@ def add_parser(subparsers) -> None:
 
 
 def _synthetic_options(p) -> None:
-    from sdx.human.training import DEFAULT_HELD_OUT_CLASSES, DEFAULT_PER_OBJECT
+    from sdx.human.training_defaults import DEFAULT_HELD_OUT_CLASSES, DEFAULT_PER_OBJECT
 
     p.add_argument(
         "--per-object",

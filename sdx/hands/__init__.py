@@ -8,20 +8,20 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from sdx.hands.config import KEYPOINT_NAMES, HandConfig, load_hand_config
-from sdx.hands.model import Hand, HandState
+from sdx._lazy import lazy_exports
 
-__all__ = [
-    "KEYPOINT_NAMES",
-    "Hand",
-    "HandConfig",
-    "HandState",
-    "load_hand",
-    "load_hand_config",
-    "resolve_hand",
-    "is_hand_path",
-]
+if TYPE_CHECKING:
+    from sdx.hands.config import HandConfig
+    from sdx.hands.model import Hand
+
+_EXPORTS = {
+    **dict.fromkeys(("KEYPOINT_NAMES", "HandConfig", "load_hand_config"), "sdx.hands.config"),
+    **dict.fromkeys(("Hand", "HandState"), "sdx.hands.model"),
+}
+__all__ = [*_EXPORTS, "load_hand", "resolve_hand", "is_hand_path"]
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 
 def is_hand_path(name_or_path: str) -> bool:
@@ -35,6 +35,8 @@ def is_hand_path(name_or_path: str) -> bool:
 
 def resolve_hand(name_or_path: str) -> tuple[HandConfig, dict[str, str]]:
     """The HandConfig for a plugin name or a hand.yaml path, and its provenance record."""
+    from sdx.hands.config import load_hand_config
+
     if is_hand_path(name_or_path):
         config = load_hand_config(name_or_path)
         return config, {
@@ -59,6 +61,8 @@ def resolve_hand(name_or_path: str) -> tuple[HandConfig, dict[str, str]]:
 
 def load_hand(name_or_path: str, dtype=None, device="cpu", **options) -> Hand:
     """Build a `Hand` from an installed plugin's name or from a hand.yaml path."""
+    from sdx.hands.model import Hand
+
     config, provenance = resolve_hand(name_or_path)
     hand = Hand(config, dtype=dtype, device=device, **options)
     hand.provenance = provenance

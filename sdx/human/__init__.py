@@ -13,34 +13,27 @@ training loop), `evaluation` (how a prior is scored). See docs/human-prior.md.
 
 from __future__ import annotations
 
-from sdx.human.hand import (
-    FINGERS,
-    GRASP_TYPES,
-    JOINT_LIMITS,
-    JOINT_NAMES,
-    KEYPOINT_NAMES,
-    NUM_JOINTS,
-    HandPlausibility,
-    HumanHand,
-    human_keypoints,
-)
-from sdx.human.prior import HumanPregrasp, PriorModel, load_default_prior
-from sdx.human.synthetic import SYNTHETIC_SOURCE, SyntheticPregrasps, synthesize_pregrasps
+from sdx._lazy import lazy_exports
 
-__all__ = [
-    "FINGERS",
-    "GRASP_TYPES",
-    "JOINT_LIMITS",
-    "JOINT_NAMES",
-    "KEYPOINT_NAMES",
-    "NUM_JOINTS",
-    "SYNTHETIC_SOURCE",
-    "HandPlausibility",
-    "HumanHand",
-    "HumanPregrasp",
-    "PriorModel",
-    "SyntheticPregrasps",
-    "human_keypoints",
-    "load_default_prior",
-    "synthesize_pregrasps",
-]
+_EXPORTS = {
+    **dict.fromkeys(
+        (
+            "FINGERS",
+            "GRASP_TYPES",
+            "JOINT_LIMITS",
+            "JOINT_NAMES",
+            "KEYPOINT_NAMES",
+            "NUM_JOINTS",
+            "HandPlausibility",
+            "HumanHand",
+            "human_keypoints",
+        ),
+        "sdx.human.hand",
+    ),
+    **dict.fromkeys(("HumanPregrasp", "PriorModel", "load_default_prior"), "sdx.human.prior"),
+    **dict.fromkeys(
+        ("SYNTHETIC_SOURCE", "SyntheticPregrasps", "synthesize_pregrasps"), "sdx.human.synthetic"
+    ),
+}
+__all__ = sorted(_EXPORTS)
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -41,13 +41,6 @@ from sdx.human.synthetic import SYNTHETIC_SOURCE, SyntheticConfig, synthesize_pr
 CLOUD_POINTS = 1024
 """Surface samples stored per object; each training step draws `PriorConfig.num_points` of them."""
 
-DEFAULT_HELD_OUT_CLASSES = ("pitcher", "flashlight", "remote")
-"""sdx-312 classes the shipped prior never sees, kept for evaluation: a handled vessel, an elongated
-cylinder and a flat bar, each with relatives in training (teapot/mug, bottle/flute, phone)."""
-
-DEFAULT_PER_OBJECT = 32
-"""Synthetic pre-grasps per object in the default training set."""
-
 
 @dataclass
 class PregraspSet:

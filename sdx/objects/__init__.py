@@ -12,30 +12,26 @@ See docs/objects.md for the class list, the object frame, units, the cache and t
 measured speed and accuracy.
 """
 
-from sdx.objects.catalog import (
-    BUILTIN_SETS,
-    CLASS_COUNTS,
-    ObjectEntry,
-    ObjectSet,
-    find_object,
-    list_object_sets,
-    load_object_set,
-)
-from sdx.objects.grasp_object import DEFAULT_DENSITY, GraspObject, PrepareConfig
-from sdx.objects.meshes import MeshRejected
-from sdx.objects.sdf_grid import SDFGridConfig
+from sdx._lazy import lazy_exports
 
-__all__ = [
-    "BUILTIN_SETS",
-    "CLASS_COUNTS",
-    "DEFAULT_DENSITY",
-    "GraspObject",
-    "MeshRejected",
-    "ObjectEntry",
-    "ObjectSet",
-    "PrepareConfig",
-    "SDFGridConfig",
-    "find_object",
-    "list_object_sets",
-    "load_object_set",
-]
+_EXPORTS = {
+    **dict.fromkeys(
+        (
+            "BUILTIN_SETS",
+            "CLASS_COUNTS",
+            "ObjectEntry",
+            "ObjectSet",
+            "find_object",
+            "list_object_sets",
+            "load_object_set",
+        ),
+        "sdx.objects.catalog",
+    ),
+    **dict.fromkeys(
+        ("DEFAULT_DENSITY", "GraspObject", "PrepareConfig"), "sdx.objects.grasp_object"
+    ),
+    "MeshRejected": "sdx.objects.meshes",
+    "SDFGridConfig": "sdx.objects.sdf_grid",
+}
+__all__ = sorted(_EXPORTS)
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
