@@ -1,1 +1,1 @@
-"""`sdx bench`: the comparison tables, from table specs (benchmarks/tables) and run results."""
+"""`sdx bench`: the comparison tables, from table specs (sdx/bench/table_specs) and run results."""

@@ -28,17 +28,8 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from sdx import __version__
-from sdx.bench.tables import TableSpec, build_table, builtin_tables
+from sdx.bench.tables import STAGES, TableSpec, build_table, builtin_tables
 from sdx.errors import UserError
-
-STAGES = ("metrics", "human_likeness", "bench", "admit", "multidex")
-TABLE_STAGES = {
-    "main": ("metrics", "bench", "admit"),
-    "ablation": ("metrics", "human_likeness"),
-    "funnel": ("metrics", "admit"),
-    "shadow-seed": ("metrics", "admit"),
-    "multidex": ("metrics", "multidex"),
-}
 
 
 @dataclass(frozen=True)
@@ -143,7 +134,7 @@ def plan(
         specs[name], missing[name] = found, lacking
         for hand in hands:
             for method in found:
-                stages.setdefault((hand, method), set()).update(TABLE_STAGES[name])
+                stages.setdefault((hand, method), set()).update(table.stages)
     step = config.objects_per_batch
     units = [
         Unit(hand, method, tuple(objects[i : i + step]), tuple(s for s in STAGES if s in needed))

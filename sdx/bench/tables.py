@@ -1,4 +1,4 @@
-"""Comparison tables from data: a table spec (benchmarks/tables/*.yaml) applied to run results.
+"""Comparison tables from data: a table spec (sdx/bench/table_specs/*.yaml) applied to run results.
 
 A spec names its rows (methods, or hands for a per-hand table), its columns (a record key and a
 statistic), a caption template, and the paper's numbers, which are rendered in their own
@@ -20,8 +20,10 @@ import yaml
 
 from sdx.errors import ConfigError
 
-TABLES_DIR = Path(__file__).resolve().parents[2] / "benchmarks" / "tables"
-"""Where the built-in table specs live (the source tree's benchmarks/tables)."""
+TABLES_DIR = Path(__file__).resolve().parent / "table_specs"
+"""Where the built-in table specs live (package data: sdx/bench/table_specs/*.yaml)."""
+STAGES = ("metrics", "human_likeness", "bench", "admit", "multidex")
+"""What a table may ask each work unit to run (`sdx.bench.stages`), in the order they run."""
 STATS = ("mean", "rate", "objects_with_any", "count_of_total", "joint_std", "time_per_grasp")
 KINDS = ("methods", "funnel", "per_hand")
 FUNNEL_STAGES = (
@@ -58,6 +60,8 @@ class TableSpec:
     """Fixed hand for the table (e.g. shadow-seed), else the bench's --hand."""
     method: str | None = None
     """The method of a per-hand table."""
+    stages: tuple[str, ...] = ("metrics",)
+    """What each object of the table's rows needs run (`STAGES`; metrics always)."""
 
 
 def load_table_spec(path: Path) -> TableSpec:
@@ -78,6 +82,7 @@ def load_table_spec(path: Path) -> TableSpec:
         "paper",
         "labels",
         "variants",
+        "stages",
     }
     unknown = set(raw) - allowed
     if unknown:
@@ -97,6 +102,12 @@ def load_table_spec(path: Path) -> TableSpec:
         columns.append(
             Column(c["key"], c["header"], stat, c.get("format", "{:.3f}"), c.get("from", "records"))
         )
+    stages = raw.get("stages", ["metrics"])
+    if not isinstance(stages, list) or any(s not in STAGES for s in stages):
+        raise ConfigError(
+            f"{path}: `stages` is {stages!r}; give a list of {', '.join(STAGES)} (the work each "
+            "object needs for the table's columns)."
+        )
     rows = raw.get("hands") if kind == "per_hand" else raw.get("methods")
     if not rows:
         raise ConfigError(
@@ -114,6 +125,7 @@ def load_table_spec(path: Path) -> TableSpec:
         variants=raw.get("variants") or {},
         hand=raw.get("hand"),
         method=raw.get("method"),
+        stages=tuple(dict.fromkeys(["metrics", *stages])),
     )
 
 

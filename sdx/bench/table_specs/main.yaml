@@ -2,6 +2,7 @@
 # the object set (fixed budget per object), as the paper counts them.
 name: main
 title: "Main comparison on {hand}"
+stages: [bench, admit]
 methods: [dexonomy, dexgraspnet, bodex, ultradexgrasp, synmandex]
 columns:
   - {key: artifact, header: Artifact, from: spec}

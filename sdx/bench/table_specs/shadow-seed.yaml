@@ -1,5 +1,6 @@
 name: shadow-seed
 title: "Shadow Hand seed diagnostic"
+stages: [admit]
 hand: shadow
 methods: [bodex, bodex_human_seed]
 # A variant is an existing method with parts of its spec replaced: a config change, not new code.

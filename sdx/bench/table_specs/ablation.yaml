@@ -1,5 +1,6 @@
 name: ablation
 title: "Ablation on {hand}"
+stages: [human_likeness]
 methods: [synmandex, optimization_only, retarget_only]
 labels: {synmandex: SynManDex full, optimization_only: Optimization-only, retarget_only: Retarget-only}
 columns:

@@ -1,6 +1,7 @@
 name: multidex
 title: "MultiDex hand set"
 kind: per_hand
+stages: [multidex]
 hands: [ezgripper, barrett, robotiq3f, allegro, shadow]
 method: bodex
 columns:

@@ -1,6 +1,7 @@
 name: funnel
 title: "Admission funnel on {hand}"
 kind: funnel
+stages: [admit]
 methods: [synmandex, bodex, dexgraspnet, dexonomy, optimization_only]
 caption: >-
   Among grounded candidates (FC-valid after refinement): IK-valid = UR5e reaches pregrasp, grasp and
