@@ -35,8 +35,8 @@ class SynthJob:
     admit: str | None = None
     """Simulator plugin of the admission gate run on each unit after its metrics (None: no gate)."""
     batch_candidates: int = 256
-    """Candidates per synthesis batch: objects are refined ⌊batch_candidates / n⌋ (at least 1)
-    at a time."""
+    """Candidates per synthesis batch: objects are refined ⌊batch_candidates / n⌋ (at least 1,
+    at most 64) at a time."""
 
 
 @dataclass
@@ -60,6 +60,7 @@ def run_synth(
     from sdx.hands import load_hand
     from sdx.metrics.evaluate import evaluate_batch
     from sdx.objects import load_object_set
+    from sdx.objects.batch import ObjectBatch
     from sdx.registry import find_record, load_record
     from sdx.store import RunStore
 
@@ -92,7 +93,7 @@ def run_synth(
         file=progress,
         disable=progress is None,
     )
-    step = max(1, job.batch_candidates // job.n)
+    step = ObjectBatch.objects_per_batch(job.batch_candidates, job.n)
     for first in range(0, len(objects), step):
         run = objects[first : first + step]
         if all(store.has_result(spec.name, e.id) for e in run):

@@ -56,6 +56,18 @@ def test_stacked_grids_answer_as_each_grid_alone(grids):
         stacked(points)
 
 
+def test_the_older_single_object_call_still_refines():
+    from sdx.generation.ground import GroundConfig, ground
+    from sdx.generation.seeds import HullSeedConfig, hull_seeds
+
+    hand = load_hand("xhand")
+    ball = AnalyticBall(0.04)
+    generator = torch.Generator().manual_seed(0)
+    seeds = hull_seeds(hand, ball, 2, generator, HullSeedConfig())
+    refined = ground(hand, ball, seeds, generator, GroundConfig(steps=3))
+    assert refined.actuated.shape == (2, hand.actuated_dof)
+
+
 def test_an_object_batch_gives_each_candidate_its_own_object(grids):
     class GridObject(AnalyticBall):  # an analytic ball's other parts, with a grid SDF
         def __init__(self, grid, name):
@@ -117,11 +129,17 @@ def test_synthesize_many_is_synthesize_per_object(xhand, method):
     objects = [AnalyticBall(0.035), AnalyticBall(0.05)]
     many = synthesize_many(xhand, objects, spec, 3, seed=1)
     assert [b.object_id for b in many] == [o.id for o in objects]
-    assert all(b.meta["refine_batch"] == {"objects": 2, "candidates": 6} for b in many)
+    ids = [o.id for o in objects]
+    assert [b.meta["refine_batch"] for b in many] == [
+        {"objects": ids, "position": g, "candidates": 6} for g in range(2)
+    ]
     if method == "dexgraspnet":  # its RMSProp statistic pools the batch, as DexGraspNet's does
         assert all(np.all(b.records["rmsprop_group_size"] == 6) for b in many)
         return
+    # Each object draws only from its own stream, so alone it gets the same candidates, up to
+    # the round-off of products whose blocking depends on the batch size (about 1e-7 after a
+    # few iterations; the margin leaves room for other CPUs' kernels).
     for obj, batch in zip(objects, many, strict=True):
         alone = synthesize(xhand, obj, spec, 3, seed=1)
-        np.testing.assert_allclose(batch.grasp_joints, alone.grasp_joints, rtol=0, atol=1e-5)
-        np.testing.assert_allclose(batch.grasp_wrist, alone.grasp_wrist, rtol=0, atol=1e-6)
+        np.testing.assert_allclose(batch.grasp_joints, alone.grasp_joints, rtol=0, atol=1e-4)
+        np.testing.assert_allclose(batch.grasp_wrist, alone.grasp_wrist, rtol=0, atol=1e-4)

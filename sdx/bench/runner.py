@@ -81,12 +81,14 @@ class BenchConfig:
     workers: int
     batch_candidates: int = BATCH_CANDIDATES
     """Candidates per synthesis batch: objects are grouped ⌊batch_candidates / candidates⌋ (at
-    least 1) at a time. It changes results only through a method's own batch statistics
+    least 1, at most 64) at a time. It changes results only through a method's own batch statistics
     (DexGraspNet's RMSProp), so it is part of the resolved config."""
 
     @property
     def objects_per_batch(self) -> int:
-        return max(1, self.batch_candidates // self.candidates)
+        from sdx.objects.batch import ObjectBatch
+
+        return ObjectBatch.objects_per_batch(self.batch_candidates, self.candidates)
 
     def resolved(self) -> dict[str, Any]:
         return {"sdx": __version__, **asdict(self), "scale_params": asdict(SCALES[self.scale])}

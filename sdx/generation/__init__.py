@@ -82,13 +82,16 @@ def synthesize_many(hand, objects, spec, n: int, seed: int = 0) -> list[GraspBat
         for g in range(len(objects)):
             refined.append(together.rows(group.rows(g)))
             refine_times.append(share * group.counts[g])
-        grouping = [{"objects": len(objects), "candidates": len(group)}] * len(objects)
+        ids = [str(o.id) for o in objects]
+        grouping = [
+            {"objects": ids, "position": g, "candidates": len(group)} for g in range(len(objects))
+        ]
     else:
         for obj, generator, part in zip(objects, generators, seeds, strict=True):
             start = time.perf_counter()
             refined.append(refiner(hand, obj, part, generator, spec.refiner_config))
             refine_times.append(time.perf_counter() - start)
-            grouping.append({"objects": 1, "candidates": len(part)})
+            grouping.append({"objects": [str(obj.id)], "position": 0, "candidates": len(part)})
     return [
         _grasp_batch(hand, obj, spec, n, seed, *parts)
         for obj, *parts in zip(

@@ -4,7 +4,7 @@ A method (`GeneratorSpec`) names a seeder and a refiner. Each is a function whos
 parameter, `config`, is annotated with a frozen dataclass, its config type:
 
     def hull_seeds(hand, obj, n, generator, config: HullSeedConfig) -> Seeds
-    def bilevel(hand, obj, seeds, generator, config: BilevelConfig) -> Refined
+    def no_refinement(hand, obj, seeds, generator, config: NoRefinementConfig) -> Refined
 
 A refiner marked with `@batches_objects` takes an `ObjectBatch` (the objects under its
 candidates) and one generator per object instead, so candidates of several objects share one
@@ -13,6 +13,8 @@ batch (`sdx.generation.synthesize_many`); a marked seeder takes the objects and 
 
     @batches_objects
     def ground(hand, objects: ObjectBatch, seeds, generators, config: GroundConfig) -> Refined
+
+(the built-in batched refiners still take a single object and generator too).
     @batches_objects
     def human_prior_seeds_many(hand, objects, n, generators, config) -> list[Seeds]
 
@@ -53,6 +55,12 @@ def batches_objects(component: Callable) -> Callable:
     batch (beyond a method's own batch statistics)."""
     component.batches_objects = True
     return component
+
+
+def as_generators(generators) -> list:
+    """A batched component's generators: the list itself, or a single generator in a list (the
+    older single-object call)."""
+    return list(generators) if isinstance(generators, (list, tuple)) else [generators]
 
 
 def takes_object_batches(refiner: Callable) -> bool:

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import torch
 
 from sdx.generation import terms
-from sdx.generation.components import batches_objects
+from sdx.generation.components import as_generators, batches_objects
 from sdx.generation.force_closure import ForceClosureMargin
 from sdx.generation.keyframes import make_keyframes
 from sdx.generation.optim import DecayingAdam
@@ -106,6 +106,7 @@ def ground(
 ) -> Refined:
     """Refine `seeds` on their objects. Returns the grasp wrist (B,4,4), actuated (B,A),
     keyframes and the final energy terms per candidate."""
+    objects, generators = ObjectBatch.of(objects, len(seeds)), as_generators(generators)
     config = config or GroundConfig()
     dtype = hand.dtype
     wrist0, z0 = seeds.wrist.to(dtype), seeds.actuated.to(dtype)

@@ -603,10 +603,13 @@ class Hand:
         self.sphere_pair_mask = torch.tensor(mask, device=self.device)
         """(K, K) True for sphere pairs i < j on links that may collide (not adjacent); the
         dense masked form was faster on CPU than gathering the pairs, even for 350 spheres."""
-        reach = self.sphere_radii[:, None] + self.sphere_radii[None, :]
-        self.sphere_pair_reach = torch.where(self.sphere_pair_mask, reach, -torch.inf)
+
+    @property
+    def sphere_pair_reach(self) -> torch.Tensor:
         """(K, K) r_i + r_j for the pairs of `sphere_pair_mask`, −inf elsewhere: a pair overlaps
         where its centres are closer than this."""
+        reach = self.sphere_radii[:, None] + self.sphere_radii[None, :]
+        return torch.where(self.sphere_pair_mask, reach, -torch.inf)
 
     def _build_gap_points(self, primitives, link_index, tensor) -> None:
         """Points on the primitives' edges that the spheres miss, for the hand-into-object energy.

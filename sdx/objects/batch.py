@@ -11,7 +11,8 @@ comes per candidate, so the refiner's code is the same for one object and for ma
     samples = objects.surface_samples(256, generators)     # (16, 256, 3), or (256, 3) for one object
 
 Grid SDFs are stacked (`GridSDF` over several grids): a query reads only its own object's grid,
-so a candidate's distances are those its object gives alone, to the last bit.
+so a candidate's distances are those its object gives alone, to the last bit. (A refiner's own
+batched products may still round differently at another batch size: docs/objects.md.)
 """
 
 from __future__ import annotations
@@ -25,6 +26,9 @@ from sdx.errors import UserError
 from sdx.objects.geometry import obb_half_diagonal, object_centre
 from sdx.objects.support import support_plane_of
 
+MAX_OBJECTS_PER_BATCH = 64
+"""Most objects a refinement batch stacks: their grids are copied into one field (tens of MB per
+object), so this bounds the memory a batch of few candidates per object takes."""
 FAR_AWAY = 1e3
 """Where (m) padding samples sit when objects have fewer surface samples than asked: far from
 every hand, so they add nothing to a penetration sum."""
@@ -32,6 +36,11 @@ every hand, so they add nothing to a penetration sum."""
 
 class ObjectBatch:
     """Objects of a candidate batch: candidates `rows(g)` (contiguous, in order) grasp `objects[g]`."""
+
+    @staticmethod
+    def objects_per_batch(batch_candidates: int, candidates: int) -> int:
+        """How many objects of `candidates` each fill a batch of about `batch_candidates`."""
+        return max(1, min(MAX_OBJECTS_PER_BATCH, batch_candidates // candidates))
 
     def __init__(self, objects: Sequence, counts: Sequence[int]):
         if len(objects) != len(counts) or not objects:
@@ -51,6 +60,12 @@ class ObjectBatch:
     def single(cls, obj, count: int) -> ObjectBatch:
         """`count` candidates, all on `obj`."""
         return cls([obj], [count])
+
+    @classmethod
+    def of(cls, objects, count: int) -> ObjectBatch:
+        """`objects` itself if it is an ObjectBatch, else `count` candidates on that one object
+        (so a batched refiner still takes the older single-object call)."""
+        return objects if isinstance(objects, ObjectBatch) else cls.single(objects, count)
 
     def __len__(self) -> int:
         return self.size
@@ -79,6 +94,12 @@ class ObjectBatch:
         """
         if len(self.objects) == 1:
             return self.objects[0].sdf(points)
+        leading = points.shape[0] if points.dim() > 1 else None
+        if leading != (len(rows) if rows is not None else self.size):
+            raise ValueError(
+                f"ObjectBatch.sdf: points {tuple(points.shape)} must lead with one row per "
+                f"candidate ({self.size}), or per entry of `rows`"
+            )
         owner = self.owner.to(points.device)
         owner = owner[rows] if rows is not None else owner
         owner = owner.reshape(owner.shape + (1,) * (points.dim() - 1 - owner.dim()))
@@ -90,7 +111,8 @@ class ObjectBatch:
     def _stacked_field(self):
         if self._field is None:
             grids = [getattr(o, "sdf_grid", None) for o in self.objects]
-            if all(g is not None for g in grids):
+            factors = {g.refine_factors for g in grids if g is not None}
+            if all(g is not None for g in grids) and len(factors) == 1:
                 from sdx.objects.sdf import GridSDF
 
                 self._field = GridSDF(grids)
@@ -99,7 +121,8 @@ class ObjectBatch:
         return self._field or None
 
     def _sdf_each(self, points: torch.Tensor, owner: torch.Tensor):
-        """Objects without a grid (analytic test shapes): one query per object."""
+        """Objects without a grid (analytic test shapes), or grids that cannot be stacked
+        (different refine factors): one query per object."""
         shape = points.shape[:-1]
         flat = points.reshape(-1, 3)
         which = torch.broadcast_to(owner, shape).reshape(-1)

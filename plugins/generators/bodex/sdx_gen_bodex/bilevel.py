@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import torch
 
 from sdx.generation import terms
-from sdx.generation.components import batches_objects
+from sdx.generation.components import as_generators, batches_objects
 from sdx.generation.optim import GroupNormalizedDescent
 from sdx.generation.refined import Refined
 from sdx.generation.seeds import Seeds
@@ -508,6 +508,7 @@ def bilevel(
     fresh solve), the contact distance error (B,) (m, max over fingertips) and the final cost
     terms.
     """
+    objects, generators = ObjectBatch.of(objects, len(seeds)), as_generators(generators)
     config = config or BilevelConfig()
     dtype = hand.dtype
     object_points = objects.surface_samples(config.object_points, generators, dtype)

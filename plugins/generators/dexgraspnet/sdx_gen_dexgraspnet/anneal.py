@@ -62,7 +62,7 @@ from dataclasses import dataclass
 import torch
 
 from sdx.generation import terms
-from sdx.generation.components import batches_objects
+from sdx.generation.components import as_generators, batches_objects
 from sdx.generation.refined import Refined
 from sdx.generation.seeds import Seeds
 from sdx.metrics.energy import DexGraspNetWeights, force_closure_energy, joint_limit_energy
@@ -210,6 +210,7 @@ def anneal(
     at checkpoints (B, checkpoints + 1) and `rmsprop_group_size`, the number of candidates whose
     squared gradients made the shared RMSProp statistic.
     """
+    objects, generators = ObjectBatch.of(objects, len(seeds)), as_generators(generators)
     config = config or AnnealConfig()
     if config.iterations <= 0 or config.schedule_iterations <= 0:
         raise ValueError("AnnealConfig.iterations and schedule_iterations must be positive")
