@@ -7,8 +7,13 @@ a weld; its joints are position actuators. For each of the six directions +-x +-
 pregrasp keyframe: 10 control steps x 10 physics steps to the grasp keyframe, 10 x 10 to squeeze,
 then a force of 10 x mass on the object for 2 s (10 x 50 steps, checked every 50 and stopped at
 the first failure). Success when in all six the object has moved < 5 cm and turned < 15 degrees
-from its initial pose; a grasp whose pregrasp penetrates the object by more than 10 mm fails.
-Object mass is min(0.1 kg, rho V) as DexGraspBench's main branch uses 100 g.
+from its initial pose; a grasp whose pregrasp penetrates the object, or the hand itself, by more
+than 10 mm fails. Every object weighs 0.1 kg, so the force is 1 N. The finger drives are
+DexGraspBench's: position actuators with kp 5 and, per hand, its force limit, joint damping,
+armature and friction loss (`DEXGRASPBENCH_DRIVES`; a hand DexGraspBench does not model gets its
+Shadow drive; DexGraspBench's hands have no prismatic joints, whose drives keep the lift's
+effort-based gains). docs/simulation.md gives each value with its source line and what sdx cannot
+reproduce (DexGraspBench's own hand models, the Shadow's one tendon per finger).
 
 Hand geoms use DexGraspBench's stiff contact parameters (solimp 0.5 0.99 0.0001, solref 0.005 1).
 """
@@ -34,6 +39,31 @@ from sdx.simulation.verdicts import (
     lift_verdict,
     pose_change,
 )
+
+
+@dataclass(frozen=True)
+class JointDrive:
+    """How a hand's joints are driven in the DexGraspBench protocol."""
+
+    kp: float
+    """Position-actuator stiffness (N m / rad), no velocity gain."""
+    force_limit: float | None
+    """Actuator force limit (N m), None: unlimited."""
+    damping: float
+    """Joint damping (N m s / rad)."""
+    armature: float
+    """Joint armature (kg m²)."""
+    frictionloss: float
+    """Joint friction loss (N m)."""
+
+
+DEXGRASPBENCH_DRIVES = {
+    # DexGraspBench assets/hand/shadow/right_hand.xml L9-10 (commit 1e7a5a6).
+    "shadow": JointDrive(kp=5.0, force_limit=3.0, damping=0.05, armature=2e-4, frictionloss=0.01),
+    # DexGraspBench assets/hand/allegro/right_hand.xml L8-9: kp 5, no force range, damping 0.1.
+    "allegro": JointDrive(kp=5.0, force_limit=None, damping=0.1, armature=0.0, frictionloss=0.0),
+}
+"""The drives of the hands DexGraspBench ships; any other hand gets its Shadow drive."""
 
 
 @dataclass(frozen=True)
@@ -65,17 +95,26 @@ class BenchSettings:
     max_rotation_deg: float = 15.0
     """Success threshold on the object's rotation (degrees)."""
     max_initial_penetration: float = 0.01
-    """Pregrasp penetration beyond which the grasp fails at once (m)."""
+    """Pregrasp penetration of the object, or of the hand into itself, beyond which the grasp
+    fails at once (m; DexGraspBench src/task/eval_func/base.py L115-124)."""
+    object_mass: float = 0.1
+    """Every object's mass (kg; DexGraspBench config/task/eval.yaml L2, base.py L25-32)."""
     hand_solimp: tuple[float, float, float] = (0.5, 0.99, 0.0001)
     """Hand geoms' solimp (first three), stiff contacts with little penetration."""
     hand_solref: tuple[float, float] = (0.005, 1.0)
     """Hand geoms' solref."""
     finger_saturation_angle: float = 0.1
-    """Position actuators: kp = effort / this (rad); prismatic joints use `finger_saturation_distance`."""
+    """The floating-hand lift's position actuators: kp = effort / this (rad); prismatic joints
+    use `finger_saturation_distance`. (The DexGraspBench protocol uses `DEXGRASPBENCH_DRIVES`.)"""
     finger_saturation_distance: float = 0.01
     """(m), see above."""
     finger_damping_time: float = 0.05
     """kv = kp x this (s)."""
+
+
+def dexgraspbench_drive(hand_name: str) -> JointDrive:
+    """The drive the DexGraspBench protocol gives `hand_name`'s joints (its own, or Shadow's)."""
+    return DEXGRASPBENCH_DRIVES.get(hand_name, DEXGRASPBENCH_DRIVES["shadow"])
 
 
 def _floats(text: str | None, default: str) -> np.ndarray:
@@ -106,11 +145,17 @@ class _Model:
         table: bool,
         timestep: float,
         friction: tuple[float, float],
+        drive: JointDrive | None = None,
+        mass: float | None = None,
     ) -> None:
+        """`drive`: every joint's drive (None: the lift's effort-based gains); `mass`: the
+        object's mass (kg; None: `obj.mass`)."""
         import mujoco
 
         self.mujoco = mujoco
         self.hand, self.obj = hand, obj
+        self.drive = drive
+        self.mass = obj.mass if mass is None else mass
         settings = sim.bench
         spec = mujoco.MjSpec()
         # MjSpec reads angles (joint ranges) in degrees unless told otherwise; URDF limits are radians.
@@ -156,6 +201,15 @@ class _Model:
 
         for k, name in enumerate(hand.joint_names):
             joint_type = tree.find(f"joint[@name='{name}']").get("type")
+            if drive is not None and joint_type != "prismatic":
+                actuator = spec.add_actuator(
+                    name=f"act_{name}", target=f"hand_{name}", trntype=mujoco.mjtTrn.mjTRN_JOINT
+                )
+                actuator.set_to_position(kp=drive.kp, kv=0.0)
+                if drive.force_limit is not None:
+                    actuator.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+                    actuator.forcerange = [-drive.force_limit, drive.force_limit]
+                continue
             saturation = (
                 settings.finger_saturation_distance
                 if joint_type == "prismatic"
@@ -182,7 +236,7 @@ class _Model:
                 hull_volume += ConvexHull(part).volume
             except Exception:
                 pass
-        density = obj.mass / max(hull_volume, 1e-9)
+        density = self.mass / max(hull_volume, 1e-9)
         for index, part in enumerate(obj.convex_parts):
             spec.add_mesh(
                 name=f"object_part_{index}", uservert=np.asarray(part, dtype=float).ravel().tolist()
@@ -245,7 +299,16 @@ class _Model:
                 if kind != "continuous" and limit is not None:
                     added.range = [float(limit.get("lower", 0)), float(limit.get("upper", 0))]
                     added.limited = mujoco.mjtLimited.mjLIMITED_TRUE
-                added.armature = 1e-4  # keeps light finger links stable at the 4 ms step
+                if self.drive is None or kind == "prismatic":
+                    added.armature = 1e-4  # keeps light finger links stable at the 4 ms step
+                else:
+                    added.armature = self.drive.armature
+                    added.damping = [
+                        self.drive.damping,
+                        0.0,
+                        0.0,
+                    ]  # linear term (MuJoCo 4: a polynomial)
+                    added.frictionloss = self.drive.frictionloss
             elif kind != "fixed":
                 raise ValueError(f"hand joint type {kind!r} is not supported by the MuJoCo plugin")
             self._add_link(spec, child_body, links[child], friction, settings)
@@ -354,6 +417,16 @@ class _Model:
                 touching[self.hand_body_ids[other]] = True
         return touching, deepest
 
+    def self_penetration(self) -> float:
+        """The deepest contact between two of the hand's own bodies (m, 0 when none)."""
+        deepest = 0.0
+        for contact in self.data.contact[: self.data.ncon]:
+            first = self.model.geom_bodyid[contact.geom1]
+            second = self.model.geom_bodyid[contact.geom2]
+            if first in self.hand_body_ids and second in self.hand_body_ids:
+                deepest = max(deepest, -float(contact.dist))
+        return deepest
+
     def step(self, count: int) -> None:
         for _ in range(count):
             self.mujoco.mj_step(self.model, self.data)
@@ -389,7 +462,9 @@ class MujocoSimulator:
             "table_friction": self.table_friction,
         }
 
-    def _model(self, hand, obj, gravity, table, timestep, friction) -> _Model:
+    def _model(
+        self, hand, obj, gravity, table, timestep, friction, drive=None, mass=None
+    ) -> _Model:
         key = (
             hand.name,
             str(hand.urdf_path),
@@ -399,9 +474,14 @@ class MujocoSimulator:
             table,
             timestep,
             friction,
+            drive,
+            mass,
         )
         if self._cache is None or self._cache[0] != key:
-            self._cache = (key, _Model(self, hand, obj, gravity, table, timestep, friction))
+            self._cache = (
+                key,
+                _Model(self, hand, obj, gravity, table, timestep, friction, drive, mass),
+            )
         return self._cache[1]
 
     def run(
@@ -422,12 +502,26 @@ class MujocoSimulator:
             )
         reasons = keyframes.invalid_reasons(hand)
         if protocol == "dexgraspbench":
-            model = self._model(hand, obj, False, False, self.bench.timestep, self.bench.friction)
+            drive = dexgraspbench_drive(hand.name)
+            model = self._model(
+                hand,
+                obj,
+                False,
+                False,
+                self.bench.timestep,
+                self.bench.friction,
+                drive,
+                self.bench.object_mass,
+            )
             settings = {
                 "simulator": self.name,
                 "protocol": protocol,
                 "friction": list(self.bench.friction),
-                "object_mass_kg": obj.mass,
+                "object_mass_kg": self.bench.object_mass,
+                "joint_drive": {
+                    "source": hand.name if hand.name in DEXGRASPBENCH_DRIVES else "shadow",
+                    **drive.__dict__,
+                },
                 "timestep_s": self.bench.timestep,
                 "control_hz": 1.0 / (self.bench.timestep * self.bench.physics_per_control),
                 "phase_durations_s": {
@@ -492,14 +586,20 @@ class MujocoSimulator:
             model.mujoco.mj_forward(model.model, model.data)
             if d == 0:
                 _, depth = model.contacts()
-                if depth > bench.max_initial_penetration:
+                itself = model.self_penetration()
+                if max(depth, itself) > bench.max_initial_penetration:
+                    what = "the object" if depth >= itself else "the hand itself"
                     return SimResult(
                         b,
                         "dexgraspbench",
                         False,
-                        f"dexgraspbench: pregrasp penetrates the object by {1000 * depth:.1f} mm > "
+                        f"dexgraspbench: pregrasp penetrates {what} by "
+                        f"{1000 * max(depth, itself):.1f} mm > "
                         f"{1000 * bench.max_initial_penetration:.0f} mm",
-                        measurements={"initial_penetration_m": depth},
+                        measurements={
+                            "initial_penetration_m": depth,
+                            "initial_self_penetration_m": itself,
+                        },
                     )
             initial = model.object_pose()
             for start, end in ((0, 1), (1, 2)):
@@ -510,7 +610,7 @@ class MujocoSimulator:
                     )
                     model.step(bench.physics_per_control)
             model.data.xfrc_applied[model.object_body, :3] = (
-                bench.force_per_mass * model.obj.mass * direction
+                bench.force_per_mass * model.mass * direction
             )
             displacement = rotation = 0.0
             for _ in range(bench.force_checks):
