@@ -16,7 +16,7 @@ from typing import TextIO
 import numpy as np
 
 from sdx import __version__
-from sdx.cli._table import format_table
+from sdx.text import format_table
 
 
 @dataclass(frozen=True)

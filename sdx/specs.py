@@ -1,7 +1,7 @@
 """Plugin specs: what an entry point in `sdx.hands`, `sdx.simulators` or `sdx.generators` resolves to.
 
-A spec is a small frozen dataclass, cheap to load. Heavy objects (a `Hand` with its kinematic chain,
-a simulator with its scene) are built later by `spec.build(...)`, so listing plugins stays fast.
+A spec is a small frozen dataclass, cheap to load. Heavy objects are built later (a hand by
+`sdx.hands.load_hand`, a simulator by `spec.build(...)`), so listing plugins stays fast.
 
 Example, in a plugin's `__init__.py`::
 
@@ -39,13 +39,7 @@ class HandSpec:
     config: Path
     """Path of the hand.yaml file."""
     description: str = ""
-    """One line shown by `sdx hands list`."""
-
-    def build(self, dtype: Any = None, device: Any = "cpu") -> Any:
-        """Load the hand.yaml and URDF and return a runtime `sdx.hands.Hand`."""
-        from sdx.hands import Hand, load_hand_config
-
-        return Hand(load_hand_config(self.config), dtype=dtype, device=device)
+    """One line shown by `sdx hands list`. (`sdx.hands.load_hand(name)` builds the hand.)"""
 
 
 @dataclass(frozen=True)

@@ -231,7 +231,7 @@ class Table:
         return [[_fmt(c) for c in row] for row in self.rows]
 
     def text(self) -> str:
-        from sdx.cli._table import format_table
+        from sdx.text import format_table
 
         return f"{self.title}\n{format_table(self.headers, self._cells())}\n{self.caption}"
 
