@@ -44,11 +44,18 @@ def baseline_keyframes(joints, lower, upper):
 
 @dataclass
 class GraspBatch:
+    """B grasp candidates of one (hand, object, method): their pregrasp, grasp and squeeze
+    keyframes in the object frame (m, rad), every per-candidate record a stage added (metrics,
+    verdicts and their reasons) and the run's meta. What the run store writes, one file each."""
+
     hand: str
     """Hand plugin name."""
     object_id: str
+    """Object id in its set (e.g. "ycb-013_apple")."""
     method: str
+    """Generator (table row) name."""
     joint_names: tuple[str, ...]
+    """The hand's joints, in the order of the joint columns."""
     grasp_wrist: torch.Tensor
     """(B, 4, 4) palm pose at the grasp keyframe, object frame."""
     grasp_joints: torch.Tensor

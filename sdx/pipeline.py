@@ -21,6 +21,8 @@ from sdx.text import format_table
 
 @dataclass(frozen=True)
 class SynthJob:
+    """One `sdx synth` run: a method on an object set for one hand; recorded in the run config."""
+
     hand: str
     """Hand plugin name or hand.yaml path."""
     method: str
@@ -41,6 +43,8 @@ class SynthJob:
 
 @dataclass
 class SynthSummary:
+    """One row per object of a `sdx synth` run, for the terminal."""
+
     rows: list[list] = field(default_factory=list)
 
     def table(self) -> str:
@@ -53,6 +57,8 @@ class SynthSummary:
 def run_synth(
     job: SynthJob, out, resume: bool = False, progress: TextIO | None = None
 ) -> SynthSummary:
+    """Run (or, with `resume`, continue) `job` into the run folder `out`: synthesis, metrics and
+    the optional admission gate per object, each object's result written atomically."""
     import torch
     from tqdm import tqdm
 

@@ -11,6 +11,9 @@ from sdx.grasp import baseline_keyframes
 
 @dataclass
 class Refined:
+    """What a refiner returns for B candidates: the grasp (wrist, actuated joints), the pregrasp
+    and squeeze keyframes, and per-candidate records (energies, errors) kept with the batch."""
+
     wrist: torch.Tensor
     """(B, 4, 4) grasp palm poses."""
     actuated: torch.Tensor

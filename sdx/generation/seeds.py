@@ -21,6 +21,9 @@ from sdx.transforms import axis_angle_matrix, homogeneous
 
 @dataclass
 class Seeds:
+    """What a seeder returns: n starting hands for one object (or, from a batched seeder, one
+    `Seeds` per object), in the object frame."""
+
     wrist: torch.Tensor
     """(n, 4, 4) palm poses in the object frame."""
     actuated: torch.Tensor
