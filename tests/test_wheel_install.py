@@ -4,6 +4,7 @@ specs, the prepared objects and the prior ship as package data, and `sdx bench` 
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -17,10 +18,15 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.mark.slow
 def test_a_wheel_installed_elsewhere_runs_the_bench(tmp_path):
+    # Build from a copy of the package sources, so the checkout gets no build/ folder.
+    source = tmp_path / "source"
+    shutil.copytree(ROOT / "sdx", source / "sdx", ignore=shutil.ignore_patterns("__pycache__"))
+    for name in ("pyproject.toml", "README.md", "LICENSE"):
+        shutil.copy(ROOT / name, source / name)
     wheels = tmp_path / "wheels"
     subprocess.run(
         [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q"]
-        + ["-w", str(wheels), str(ROOT)],
+        + ["-w", str(wheels), str(source)],
         check=True,
         capture_output=True,
         cwd=tmp_path,

@@ -7,7 +7,7 @@
 A seeder is `(hand, obj, n, generator, config) -> Seeds`, a refiner
 `(hand, obj, seeds, generator, config) -> Refined`; `sdx.generation.components` finds them by
 name and checks their typed configs. The shared parts every method may use are here:
-seeders (`seeds`, `human_seeds`), energy terms (`terms`), step rules (`optim`) and the SynManDex
+seeders (`seeds`, `human_seeds` with `retarget`), energy terms (`terms`), step rules (`optim`) and the SynManDex
 grounding (`ground`); each peer method's own algorithm lives in its generator plugin.
 """
 

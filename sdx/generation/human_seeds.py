@@ -60,9 +60,9 @@ def human_prior_seeds_many(
     round's retargeting done as one batch; each object's seeds are those it gets alone."""
     config = config or HumanPriorSeedConfig()
     checkpoint, retarget_steps = config.checkpoint, config.retarget_steps
+    from sdx.generation.retarget import RetargetConfig, retarget
     from sdx.human import HumanHand
     from sdx.human.prior import PriorModel, load_default_prior
-    from sdx.retarget import RetargetConfig, retarget
 
     if not hand.keypoint_names:
         raise UserError(
