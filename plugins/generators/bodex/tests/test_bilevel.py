@@ -145,3 +145,37 @@ def test_the_pregrasp_is_the_pose_where_the_last_stage_starts(xhand, ball, monke
         xhand.actuated_from_joints(refined.pregrasp_joints), first_last_stage[:, 9:], atol=1e-6
     )
     assert math.isclose(len(seen), 20)
+
+
+@pytest.mark.parametrize("hand_name", ["xhand", "ezgripper"])
+def test_the_worst_self_collision_pair_matches_the_dense_definition(hand_name):
+    # The sparse term (overlapping pairs found without autograd) against
+    # max(0, max over pairs that may collide of r_i + r_j − ‖c_i − c_j‖ + a_ij), with gradient.
+    from sdx_gen_bodex.bilevel import rest_activation, self_collision_worst
+
+    from sdx.hands import load_hand
+
+    hand = load_hand(hand_name, dtype=torch.float64)
+    generator = torch.Generator().manual_seed(0)
+    span = hand.actuated_upper - hand.actuated_lower
+    z0 = hand.actuated_lower + span * torch.rand(
+        64, hand.actuated_dof, generator=generator, dtype=hand.dtype
+    )
+    activation = rest_activation(hand, 0.002)
+
+    def dense(state):
+        c, r = state.sphere_centers, hand.sphere_radii
+        overlap = r[:, None] + r[None, :] - torch.cdist(c, c) + activation
+        overlap = overlap.masked_fill(~hand.sphere_pair_mask, -torch.inf)
+        return overlap.flatten(1).amax(-1).clamp(min=0)
+
+    results = []
+    for term in (lambda s: self_collision_worst(hand, s, activation), dense):
+        z = z0.clone().requires_grad_(True)
+        value = term(hand.forward_kinematics(hand.joints_from_actuated(z), None))
+        value.sum().backward()
+        results.append((value.detach(), z.grad))
+    (sparse, sparse_grad), (reference, reference_grad) = results
+    assert (reference > 0).sum() >= 8
+    torch.testing.assert_close(sparse, reference, rtol=1e-7, atol=1e-10)
+    torch.testing.assert_close(sparse_grad, reference_grad, rtol=1e-5, atol=1e-6)

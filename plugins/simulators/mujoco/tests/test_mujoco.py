@@ -34,9 +34,10 @@ def test_dexgraspbench_settings_and_penetration_filter(tmp_path):
 
 @pytest.mark.parametrize("hand_name", ["shadow", "allegro", "xhand"])
 def test_dexgraspbench_drives_and_mass_are_the_sources(hand_name):
+    from sdx_sim_mujoco.simulator import DEXGRASPBENCH_DRIVES, dexgraspbench_drive
+
     from sdx.hands import load_hand
     from sdx.simulation import SimHand
-    from sdx_sim_mujoco.simulator import DEXGRASPBENCH_DRIVES, dexgraspbench_drive
 
     sim = load_simulator("mujoco")
     hand = SimHand.from_hand(load_hand(hand_name))
