@@ -7,32 +7,10 @@ All functions take and return torch tensors with the batch dimension first; rota
 
 from __future__ import annotations
 
-import math
-
-import numpy as np
 import torch
 
-
-def rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    """URDF fixed-axis roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll)) as a (3, 3) array."""
-    cr, sr = math.cos(roll), math.sin(roll)
-    cp, sp = math.cos(pitch), math.sin(pitch)
-    cy, sy = math.cos(yaw), math.sin(yaw)
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
-
-
-def pose_matrix(xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0)) -> np.ndarray:
-    """A (4, 4) homogeneous transform from a translation (m) and URDF rpy (rad)."""
-    pose = np.eye(4)
-    pose[:3, :3] = rpy_matrix(*rpy)
-    pose[:3, 3] = xyz
-    return pose
+# URDF's numpy pose helpers live with the URDF reader (no torch there); re-exported here.
+from sdx.hands.urdf import pose_matrix, rpy_matrix  # noqa: F401
 
 
 def axis_angle_matrix(axis: torch.Tensor, angle: torch.Tensor) -> torch.Tensor:

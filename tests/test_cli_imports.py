@@ -23,6 +23,20 @@ def test_the_parser_imports_no_heavy_package():
     assert json.loads(out.strip().splitlines()[-1]) == []
 
 
+def test_listing_hands_imports_no_torch():
+    probe = (
+        "import contextlib, io, json, sys\n"
+        "from sdx.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    code = main(['hands', 'list'])\n"
+        "print(json.dumps([code, [m for m in ('torch', 'sapien', 'mujoco', 'warp') if m in sys.modules]]))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, check=True
+    ).stdout
+    assert json.loads(out.strip().splitlines()[-1]) == [0, []]
+
+
 def test_the_lazy_packages_still_export_their_names():
     import sdx.hands
     import sdx.human

@@ -17,8 +17,7 @@ import numpy as np
 import yaml
 
 from sdx.errors import ConfigError
-from sdx.hands.urdf import UrdfModel, read_urdf
-from sdx.transforms import pose_matrix
+from sdx.hands.urdf import UrdfModel, pose_matrix, read_urdf
 
 FORMAT_VERSION = 1
 HUMAN_FINGERS = ("thumb", "index", "middle", "ring", "little")
