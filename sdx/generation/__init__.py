@@ -5,10 +5,11 @@
     >>> batches = synthesize_many(hand, [mug, drill], spec, n=8, seed=0)   # one refinement batch
 
 A seeder is `(hand, obj, n, generator, config) -> Seeds`, a refiner
-`(hand, obj, seeds, generator, config) -> Refined`; `sdx.generation.components` finds them by
-name and checks their typed configs. The shared parts every method may use are here:
-seeders (`seeds`, `human_seeds` with `retarget`), energy terms (`terms`), step rules (`optim`) and the SynManDex
-grounding (`ground`); each peer method's own algorithm lives in its generator plugin.
+`(hand, obj, seeds, generator, config) -> Refined`, or, marked `batches_objects`, the same for
+several objects at once; `sdx.generation.components` finds them by name and checks their typed
+configs. The shared parts every method may use are here: seeders (`seeds`, `human_seeds` with
+`retarget`), energy terms (`terms`), step rules (`optim`) and the SynManDex grounding
+(`ground`); each peer method's own algorithm lives in its generator plugin.
 """
 
 from __future__ import annotations
