@@ -149,8 +149,8 @@ def test_funnel_counts_among_grounded():
 
 def test_a_bad_table_spec_names_the_key(tmp_path):
     path = tmp_path / "bad.yaml"
-    path.write_text("name: bad\nmethods: [a]\ncolumns:\n  - {key: x, header: X, stat: median}\n")
-    with pytest.raises(ConfigError, match=r"`columns\[0\]\.stat` is 'median'"):
+    path.write_text("name: bad\nmethods: [a]\ncolumns:\n  - {key: x, header: X, stat: mode}\n")
+    with pytest.raises(ConfigError, match=r"`columns\[0\]\.stat` is 'mode'"):
         load_table_spec(path)
 
 
@@ -173,3 +173,15 @@ def test_wilson_interval_matches_the_formula():
     low, high = Rate(8, 10).wilson()
     assert abs(low - 0.4901625) < 1e-6 and abs(high - 0.9433178) < 1e-6
     assert Rate(0, 20).wilson()[0] == 0.0 and Rate(20, 20).wilson()[1] == 1.0
+
+
+def test_a_median_column_skips_what_was_not_simulated():
+    from sdx.bench.tables import Column, column_value
+
+    class Result:
+        def __init__(self, values):
+            self.records = {"push": np.array(values)}
+
+    column = Column("push", "Push", "median", "{:.1f}")
+    assert column_value(column, [Result([1.0, np.nan, 3.0]), Result([10.0])]) == 3.0
+    assert column_value(column, [Result([np.nan])]) is None

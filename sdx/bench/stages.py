@@ -16,6 +16,14 @@ GENERATOR_VERDICT = "filter_passed"
 are output only to fill the fixed budget per object, so every verdict counts them as failures."""
 
 
+CLOSING_MEASUREMENTS = (
+    ("closing_push_m", "closing_push_mm", 1000.0),
+    ("bodies_in_contact", "bodies_in_contact", 1.0),
+)
+"""(simulator measurement, record suffix, scale): how far the object moved between the pregrasp
+and the end of the squeeze (mm) and how many hand bodies touch it then."""
+
+
 def apply_generator_verdict(batch, record: str, reason: str | None = None) -> None:
     """Make verdict `record` False (and its `reason` record "generator_rejected") where the
     generator rejected the candidate; the metric values themselves are left as measured."""
@@ -82,6 +90,11 @@ def _disturbance(hand, obj, batch, simulator: str, protocol: str, record: str) -
     )
     batch.set_record(record, np.array([r.success for r in results], dtype=bool))
     batch.set_record(f"{record}_reason", np.array([r.reason for r in results], dtype=str))
+    # What the closing motion alone did (simulators that measure it; NaN where not simulated).
+    for key, name, scale in CLOSING_MEASUREMENTS:
+        values = np.array([r.measurements.get(key, np.nan) for r in results], dtype=float)
+        if np.isfinite(values).any():
+            batch.set_record(f"{record}_{name}", scale * values)
     apply_generator_verdict(batch, record, f"{record}_reason")
     batch.meta[f"{record}_settings"] = sim.settings()
 

@@ -24,7 +24,15 @@ TABLES_DIR = Path(__file__).resolve().parent / "table_specs"
 """Where the built-in table specs live (package data: sdx/bench/table_specs/*.yaml)."""
 STAGES = ("metrics", "human_likeness", "bench", "admit", "multidex")
 """What a table may ask each work unit to run (`sdx.bench.stages`), in the order they run."""
-STATS = ("mean", "rate", "objects_with_any", "count_of_total", "joint_std", "time_per_grasp")
+STATS = (
+    "mean",
+    "median",
+    "rate",
+    "objects_with_any",
+    "count_of_total",
+    "joint_std",
+    "time_per_grasp",
+)
 KINDS = ("methods", "funnel", "per_hand")
 FUNNEL_STAGES = (
     ("grounded", "Grounded FC"),
@@ -191,7 +199,10 @@ def column_value(column: Column, batches: list, spec_obj: Any = None) -> Any:
     if column.stat == "rate":
         known = values[~np.isnan(values)]
         return Rate(float(known.sum()), len(known)) if len(known) else None
-    return float(np.nanmean(values))
+    known = values[~np.isnan(values)]
+    if len(known) == 0:
+        return None
+    return float(np.median(known) if column.stat == "median" else np.mean(known))
 
 
 def funnel_values(batches: list) -> dict[str, Any]:

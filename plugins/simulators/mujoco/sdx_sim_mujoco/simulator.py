@@ -609,6 +609,9 @@ class MujocoSimulator:
                         pose, joints[start] + fraction * (joints[end] - joints[start]), reset=False
                     )
                     model.step(bench.physics_per_control)
+            if d == 0:  # what closing alone did, before any external force
+                closing_push, _ = pose_change(initial, model.object_pose())
+                bodies_in_contact = float(model.contacts()[0].sum())
             model.data.xfrc_applied[model.object_body, :3] = (
                 bench.force_per_mass * model.mass * direction
             )
@@ -642,6 +645,8 @@ class MujocoSimulator:
                 "max_displacement_m": float(max(displacements)),
                 "max_rotation_rad": float(max(rotations)),
                 "directions_passed": float(len(displacements) - (0 if success else 1)),
+                "closing_push_m": float(closing_push),
+                "bodies_in_contact": bodies_in_contact,
             },
         )
 

@@ -22,6 +22,9 @@ def test_dexgraspbench_settings_and_penetration_filter(tmp_path):
     results = sim.run("dexgraspbench", parallel_gripper(tmp_path), box_object(), keyframes)
     assert results[0].success
     assert not results[1].success and "penetrates" in results[1].reason
+    # What closing alone did: the held cube barely moves and both fingers touch it.
+    assert results[0].measurements["closing_push_m"] < 0.02
+    assert results[0].measurements["bodies_in_contact"] >= 2
     settings = results[0].settings
     assert settings["timestep_s"] == 0.004 and settings["friction"] == [0.6, 0.02]
     model = sim._cache[1].model
