@@ -11,15 +11,15 @@ columns:
   - {key: fc_success, header: FC, stat: rate}
   - {key: bench_success, header: Bench success, stat: rate}
   - {key: bench_success_closing_push_mm, header: Closing push mm, stat: median, format: "{:.1f}"}
-  - {key: bench_success_bodies_in_contact, header: Bodies in contact, stat: median, format: "{:.0f}"}
+  - {key: bench_success_bodies_in_contact, header: Bodies in contact, stat: mean, format: "{:.1f}"}
   - {key: admitted, header: IK/lift, stat: rate}
   - {key: admitted, header: Objects solved, stat: objects_with_any}
 caption: >-
   Pen. mm: mean penetration at the grasp keyframe; FC: share with Q_FC > 0 (Ferrari–Canny Q1, 8-edge
   cones, mu = {friction}); Bench success: floating-hand DexGraspBench disturbance test in {bench_sim};
-  Closing push mm and Bodies in contact: in that test, the median over simulated candidates of how
-  far the object moved from the pregrasp to the end of the squeeze, and of the hand bodies touching
-  it (within 2 mm) then;
+  Closing push mm: in that test, the median over simulated candidates of how far the object moved
+  from the pregrasp to the end of the squeeze; Bodies in contact: the mean number of hand bodies
+  touching it (within 2 mm) then (0 where closing pushed it away);
   IK/lift: share passing A_coll ∧ A_FC ∧ A_IK ∧ A_lift on the UR5e in {lift_sim} (tau_z = 0.1 m);
   Objects solved: objects with at least one admitted grasp. {candidates} candidates per object,
   {objects} objects, seed {seed}. Paper columns are the SynManDex paper's XHand numbers
