@@ -14,7 +14,9 @@ SOURCES = [
     if p.suffix in {".py", ".md", ".yaml", ".toml"} and ".egg-info" not in str(p)
 ] + [ROOT / "README.md"]
 CITATION = re.compile(r"docs/([A-Za-z0-9_-]+\.md)(?: §(\d+))?")
-OUTSIDE = re.compile(r"(?<![\w/])(DESIGN\.md|STYLE\.md|\.\./shared|shared/facts|facts/\w+\.md)")
+OUTSIDE = re.compile(
+    r"(?<![\w/])(DESIGN(\.md| §)|STYLE\.md|\.\./shared|shared/facts|facts/\w+\.md)"
+)
 
 
 def _texts():
