@@ -1,5 +1,6 @@
-"""Every reference in the code and docs leads to a file in the repository: no citation of notes
-outside it, every `docs/X.md` cited exists, and every `docs/X.md §N` names one of its headings."""
+"""Every reference in the code and docs leads to a file in the repository: each Markdown file
+named by path (or by an upper-case name, as READMEs are) exists, nothing is named through a
+parent-relative path, and every `docs/<name>.md §N` names one of that file's headings."""
 
 from __future__ import annotations
 
@@ -13,42 +14,42 @@ SOURCES = [
     for p in (ROOT / folder).rglob("*")
     if p.suffix in {".py", ".md", ".yaml", ".toml"} and ".egg-info" not in str(p)
 ] + [ROOT / "README.md"]
-CITATION = re.compile(r"docs/([A-Za-z0-9_-]+\.md)(?: §(\d+))?")
-OUTSIDE = re.compile(
-    r"(?<![\w/])(DESIGN(\.md| §)|STYLE\.md|\.\./shared|shared/facts|facts/\w+\.md)"
-)
+NAMED = re.compile(r"(?<![\w./-])((?:[\w-]+/)+[\w-]+\.md|[A-Z][A-Z0-9_-]*\.md)\b")
+"""A Markdown file named by a path (`docs/metrics.md`) or by an upper-case name (`README.md`)."""
+PARENT = re.compile(r"(?<![\w.])\.\.[/\\]")
+"""A path that climbs out of where it is written."""
+SECTION = re.compile(r"docs/([\w-]+\.md) §(\d+)")
 
 
 def _texts():
     for path in SOURCES:
-        if path == Path(__file__).resolve():
-            continue
         yield path, path.read_text(encoding="utf-8")
 
 
-def test_nothing_cites_notes_outside_the_repository():
-    found = [
-        f"{path.relative_to(ROOT)}:{text.count(chr(10), 0, m.start()) + 1}: {m.group(0)}"
+def _where(path: Path, text: str, match: re.Match) -> str:
+    return f"{path.relative_to(ROOT)}:{text.count(chr(10), 0, match.start()) + 1}: {match.group(0)}"
+
+
+def test_every_named_document_is_in_the_repository():
+    missing = [
+        _where(path, text, m)
         for path, text in _texts()
-        for m in OUTSIDE.finditer(text)
+        for m in NAMED.finditer(text)
+        if not any((base / m.group(1)).is_file() for base in (ROOT, path.parent))
     ]
-    assert not found, "\n".join(found)
+    climbing = [_where(path, text, m) for path, text in _texts() for m in PARENT.finditer(text)]
+    assert not missing and not climbing, "\n".join(missing + climbing)
 
 
-def test_every_cited_doc_and_section_exists():
+def test_every_cited_section_exists():
     headings: dict[str, set[str]] = {}
     missing = []
     for path, text in _texts():
-        for m in CITATION.finditer(text):
+        for m in SECTION.finditer(text):
             name, section = m.groups()
-            doc = ROOT / "docs" / name
-            if not doc.is_file():
-                missing.append(f"{path.relative_to(ROOT)}: {m.group(0)} (no such file)")
-                continue
-            if section is None:
-                continue
             if name not in headings:
-                headings[name] = set(re.findall(r"^#+ (\d+)\.", doc.read_text(), re.M))
+                doc = (ROOT / "docs" / name).read_text()
+                headings[name] = set(re.findall(r"^#+ (\d+)\.", doc, re.M))
             if section not in headings[name]:
-                missing.append(f"{path.relative_to(ROOT)}: {m.group(0)} (no heading '{section}.')")
+                missing.append(f"{_where(path, text, m)} (no heading '{section}.')")
     assert not missing, "\n".join(missing)

@@ -37,8 +37,8 @@ class Seeds:
     def __len__(self) -> int:
         return self.actuated.shape[0]
 
-    def rows(self, rows: slice) -> Seeds:
-        """Seeds `rows` of this batch."""
+    def rows(self, rows: slice | torch.Tensor) -> Seeds:
+        """Seeds `rows` (a slice or an index tensor) of this batch."""
         keypoints = self.human_keypoints
         return Seeds(
             self.wrist[rows], self.actuated[rows], None if keypoints is None else keypoints[rows]
@@ -46,7 +46,7 @@ class Seeds:
 
     @classmethod
     def concat(cls, parts: list[Seeds]) -> Seeds:
-        """The seeds of several objects, in order, as one batch."""
+        """Several seed batches (rounds of draws, or objects), in order, as one."""
         keypoints = [p.human_keypoints for p in parts]
         return cls(
             torch.cat([p.wrist for p in parts]),
@@ -537,29 +537,11 @@ class _Quota:
         need = self.n - self.accepted
         index = torch.nonzero(keep).squeeze(-1)[:need]
         self.examined += int(index[-1]) + 1 if len(index) == need else count
-        self.parts.append(_take(batch, index))
+        self.parts.append(batch.rows(index))
         self.accepted += len(index)
         self.drawn += count
 
     def seeds(self) -> Seeds:
-        seeds = _concat(self.parts)
+        seeds = Seeds.concat(self.parts)
         seeds.rejected = self.examined - self.n
         return seeds
-
-
-def _take(seeds: Seeds, index: torch.Tensor) -> Seeds:
-    keypoints = seeds.human_keypoints
-    return Seeds(
-        seeds.wrist[index], seeds.actuated[index], None if keypoints is None else keypoints[index]
-    )
-
-
-def _concat(parts: list[Seeds]) -> Seeds:
-    if len(parts) == 1:
-        return parts[0]
-    keypoints = [p.human_keypoints for p in parts]
-    return Seeds(
-        torch.cat([p.wrist for p in parts]),
-        torch.cat([p.actuated for p in parts]),
-        None if any(k is None for k in keypoints) else torch.cat(keypoints),
-    )

@@ -86,22 +86,31 @@ def object_in_hand(
     )
 
 
-def self_collision(hand, state) -> torch.Tensor:
-    """(B,) Σ over sphere pairs on links that may collide of their overlap r_i + r_j − ‖c_i − c_j‖ (m).
+def overlapping_sphere_pairs(
+    hand, state, slack: torch.Tensor | float = 0.0
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """The (candidate, pair) entries where two spheres on links that may collide overlap by more
+    than −slack: their candidate (N,) and r_i + r_j + slack − ‖c_i − c_j‖ (N,) (m, > 0), with
+    autograd. `slack` is a float or (K, K) per pair (BODex's activation distances).
 
-    Most pairs are apart: all distances come from one cdist without autograd, and only the
-    overlapping (candidate, pair) entries are measured again with it (the dense cdist with its
-    backward took a quarter of a grounding step at batch 512).
+    Most pairs are apart: every pair is measured by one cdist without autograd, and only the
+    overlapping entries again with it (the dense (B, K, K) form with its backward took a quarter
+    of a grounding step at batch 512, and most of BODex's on EZGripper's 354 spheres).
     """
     centres = state.sphere_centers
-    reach = hand.sphere_pair_reach  # (K, K) r_i + r_j, −inf for pairs that may not collide
+    reach = hand.sphere_pair_reach + slack  # −inf for pairs that may not collide
     with torch.no_grad():
         batch, i, j = (torch.cdist(centres, centres) < reach).nonzero(as_tuple=True)
     flat = centres.reshape(-1, 3)
     rows = batch * centres.shape[1]
     offset = flat.index_select(0, rows + i) - flat.index_select(0, rows + j)
-    overlap = reach[i, j] - torch.linalg.vector_norm(offset, dim=-1)
-    return centres.new_zeros(state.batch_size).index_add(0, batch, torch.relu(overlap))
+    return batch, reach[i, j] - torch.linalg.vector_norm(offset, dim=-1)
+
+
+def self_collision(hand, state) -> torch.Tensor:
+    """(B,) Σ over sphere pairs on links that may collide of their overlap r_i + r_j − ‖c_i − c_j‖ (m)."""
+    batch, overlap = overlapping_sphere_pairs(hand, state)
+    return state.sphere_centers.new_zeros(state.batch_size).index_add(0, batch, torch.relu(overlap))
 
 
 def table_penetration(hand, state, plane) -> torch.Tensor:

@@ -70,17 +70,9 @@ class ObjectBatch:
     def __len__(self) -> int:
         return self.size
 
-    @property
-    def ids(self) -> list[str]:
-        return [str(o.id) for o in self.objects]
-
     def rows(self, g: int) -> slice:
         """The candidate rows of object g."""
         return slice(self.bounds[g], self.bounds[g + 1])
-
-    def split(self, values: torch.Tensor) -> list[torch.Tensor]:
-        """Per-candidate `values` (B, ...) cut into one piece per object."""
-        return [values[self.rows(g)] for g in range(len(self.objects))]
 
     # ------------------------------------------------------------------ geometry per candidate
 

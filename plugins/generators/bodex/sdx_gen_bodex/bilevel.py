@@ -273,17 +273,8 @@ def self_collision_worst(hand, state, activation: torch.Tensor) -> torch.Tensor:
     """(B,) the worst pair's r_i + r_j − ‖c_i − c_j‖ + a_ij over sphere pairs on links that may
     collide, clamped at 0 (cuRobo's self-collision kernel keeps only the worst pair); a_ij
     (K, K) m."""
-    centres = state.sphere_centers
-    reach = hand.sphere_pair_reach + activation  # −inf for pairs that may not collide
-    # Only pairs that overlap can be the worst one above 0: find them without autograd, then
-    # measure those with it (the dense (B, K, K) form dominated BODex's step on many-sphere hands).
-    with torch.no_grad():
-        batch, i, j = (torch.cdist(centres, centres) < reach).nonzero(as_tuple=True)
-    flat = centres.reshape(-1, 3)
-    rows = batch * centres.shape[1]
-    offset = flat.index_select(0, rows + i) - flat.index_select(0, rows + j)
-    overlap = reach[i, j] - torch.linalg.vector_norm(offset, dim=-1)
-    worst = centres.new_zeros(state.batch_size)
+    batch, overlap = terms.overlapping_sphere_pairs(hand, state, activation)
+    worst = state.sphere_centers.new_zeros(state.batch_size)
     return worst.scatter_reduce(0, batch, overlap, "amax", include_self=True)
 
 
