@@ -80,7 +80,9 @@ def human_likeness(hand, obj, batch, config) -> None:
     batch.set_record("human_likeness", scores.detach().cpu().numpy())
 
 
-def _disturbance(hand, obj, batch, simulator: str, protocol: str, record: str) -> None:
+def disturbance_test(hand, obj, batch, simulator: str, protocol: str, record: str) -> None:
+    """Run a disturbance `protocol` on `simulator` and store its verdicts as `record`, with the
+    reasons and what closing alone did (the DexGraspBench and MultiDex columns)."""
     from sdx.admission import keyframes_of
     from sdx.simulation import SimHand, SimObject, load_simulator
 
@@ -101,12 +103,12 @@ def _disturbance(hand, obj, batch, simulator: str, protocol: str, record: str) -
 
 def bench(hand, obj, batch, config) -> None:
     """Floating-hand DexGraspBench disturbance test (MuJoCo by default)."""
-    _disturbance(hand, obj, batch, config.bench_sim, "dexgraspbench", "bench_success")
+    disturbance_test(hand, obj, batch, config.bench_sim, "dexgraspbench", "bench_success")
 
 
 def multidex(hand, obj, batch, config) -> None:
     """GenDexGrasp / MultiDex 6-axis disturbance test."""
-    _disturbance(hand, obj, batch, config.sim, "multidex", "multidex_success")
+    disturbance_test(hand, obj, batch, config.sim, "multidex", "multidex_success")
 
 
 def admit(hand, obj, batch, config) -> None:

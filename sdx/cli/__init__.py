@@ -26,7 +26,7 @@ COMMAND_MODULES = (
     "synth",
     "admit",
     "bench",
-    "multidex",
+    "exchange",
 )
 
 

@@ -17,7 +17,7 @@ import numpy as np
 import yaml
 
 from sdx.errors import ConfigError
-from sdx.hands.urdf import UrdfModel, pose_matrix, read_urdf
+from sdx.hands.urdf import UrdfModel, pose_matrix, quaternion_wxyz_matrix, read_urdf
 
 FORMAT_VERSION = 1
 HUMAN_FINGERS = ("thumb", "index", "middle", "ring", "little")
@@ -65,6 +65,7 @@ TOP_KEYS = {
     "mass",
     "mount",
     "templates",
+    "dexgraspbench",
 }
 REQUIRED_KEYS = (
     "format_version",
@@ -107,6 +108,19 @@ class AutoContacts:
 
 
 @dataclass(frozen=True)
+class DexGraspBenchLayout:
+    """How DexGraspBench (and BODex, Dexonomy) store this hand's poses: a qpos of the root
+    position, root quaternion (w, x, y, z) and the joints in its MJCF's order."""
+
+    root_from_palm: np.ndarray
+    """(4, 4) the sdx palm frame in the root frame of DexGraspBench's hand model."""
+    joints: tuple[str, ...]
+    """Every movable sdx joint, in DexGraspBench's qpos order."""
+    flipped: frozenset[str]
+    """Joints whose positive direction is the opposite in DexGraspBench's model."""
+
+
+@dataclass(frozen=True)
 class HandConfig:
     """A validated hand.yaml together with its URDF."""
 
@@ -140,6 +154,8 @@ class HandConfig:
     """(4, 4) palm pose in the arm's flange frame, or None."""
     templates: dict[str, Any]
     """Named grasp types for template-based generators (raw; validated by the generator)."""
+    dexgraspbench: DexGraspBenchLayout | None = None
+    """The hand's pose layout in DexGraspBench's grasp files, where the plugin declares it."""
 
     @property
     def urdf_path(self) -> Path:
@@ -399,4 +415,46 @@ def load_hand_config(path: str | Path) -> HandConfig:
         mass=mass,
         mount=mount,
         templates=r.mapping(raw.get("templates"), "templates"),
+        dexgraspbench=_dexgraspbench_layout(r, raw.get("dexgraspbench"), joints),
+    )
+
+
+def _dexgraspbench_layout(
+    r: _Reader, raw: Any, joints: tuple[str, ...]
+) -> DexGraspBenchLayout | None:
+    if raw is None:
+        return None
+    raw = r.mapping(raw, "dexgraspbench", {"root_from_palm", "joints", "flipped"})
+    for key in ("root_from_palm", "joints"):
+        if key not in raw:
+            raise r.fail(f"dexgraspbench.{key}", "is required; see docs/hand-yaml.md.")
+    pose = r.mapping(raw["root_from_palm"], "dexgraspbench.root_from_palm", {"xyz", "quat"})
+    quat = pose.get("quat", [1, 0, 0, 0])
+    if not isinstance(quat, list) or len(quat) != 4:
+        raise r.fail(
+            "dexgraspbench.root_from_palm.quat", f"must be 4 numbers (w, x, y, z), got {quat!r}."
+        )
+    q = np.array([r.number(v, "dexgraspbench.root_from_palm.quat") for v in quat])
+    if not np.linalg.norm(q) > 0:
+        raise r.fail("dexgraspbench.root_from_palm.quat", "must not be zero.")
+    matrix = np.eye(4)
+    matrix[:3, :3] = quaternion_wxyz_matrix(q)
+    matrix[:3, 3] = r.vector(pose.get("xyz", [0, 0, 0]), "dexgraspbench.root_from_palm.xyz")
+    order = raw["joints"]
+    if not isinstance(order, list):
+        raise r.fail("dexgraspbench.joints", "must be a list of joint names.")
+    order = tuple(r.joint(j, "dexgraspbench.joints", joints) for j in order)
+    missing = [j for j in joints if j not in order]
+    if missing or len(set(order)) != len(order):
+        raise r.fail(
+            "dexgraspbench.joints",
+            f"must list every movable joint once; missing {missing}"
+            if missing
+            else "lists a joint twice.",
+        )
+    flipped = raw.get("flipped") or []
+    if not isinstance(flipped, list):
+        raise r.fail("dexgraspbench.flipped", "must be a list of joint names.")
+    return DexGraspBenchLayout(
+        matrix, order, frozenset(r.joint(j, "dexgraspbench.flipped", joints) for j in flipped)
     )

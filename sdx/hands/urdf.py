@@ -192,6 +192,38 @@ def rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
     )
 
 
+def quaternion_wxyz_matrix(quaternion: np.ndarray) -> np.ndarray:
+    """Unit quaternion(s) (..., 4) in (w, x, y, z) order -> (..., 3, 3), in numpy."""
+    q = np.asarray(quaternion, dtype=float)
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    w, x, y, z = np.moveaxis(q, -1, 0)
+    return np.stack(
+        [
+            1 - 2 * (y * y + z * z),
+            2 * (x * y - w * z),
+            2 * (x * z + w * y),
+            2 * (x * y + w * z),
+            1 - 2 * (x * x + z * z),
+            2 * (y * z - w * x),
+            2 * (x * z - w * y),
+            2 * (y * z + w * x),
+            1 - 2 * (x * x + y * y),
+        ],
+        axis=-1,
+    ).reshape(*q.shape[:-1], 3, 3)
+
+
+def wxyz_quaternion(rotation: np.ndarray) -> np.ndarray:
+    """Rotation matrices (..., 3, 3) -> unit quaternions (..., 4) in (w, x, y, z) order, w >= 0."""
+    from scipy.spatial.transform import Rotation
+
+    r = np.asarray(rotation, dtype=float)
+    xyzw = Rotation.from_matrix(r.reshape(-1, 3, 3)).as_quat()
+    wxyz = np.concatenate([xyzw[:, 3:], xyzw[:, :3]], axis=1)
+    wxyz *= np.where(wxyz[:, :1] < 0, -1.0, 1.0)
+    return wxyz.reshape(*r.shape[:-2], 4)
+
+
 def pose_matrix(xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0)) -> np.ndarray:
     """A (4, 4) homogeneous transform from a translation (m) and URDF rpy (rad)."""
     pose = np.eye(4)

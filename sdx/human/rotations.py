@@ -15,6 +15,7 @@ import numpy as np
 import torch
 
 # The 6D form, frames and homogeneous poses are shared with the rest of sdx.
+from sdx.hands.urdf import quaternion_wxyz_matrix  # noqa: F401
 from sdx.transforms import frame_from_axes, homogeneous, matrix_from_6d, matrix_to_6d  # noqa: F401
 
 
@@ -55,24 +56,3 @@ def matrix_to_axis_angle(rotation: np.ndarray) -> np.ndarray:
 
     flat = rotation.reshape(-1, 3, 3)
     return Rotation.from_matrix(flat).as_rotvec().reshape(*rotation.shape[:-2], 3)
-
-
-def quaternion_wxyz_matrix(quaternion: np.ndarray) -> np.ndarray:
-    """Unit quaternion(s) (..., 4) in (w, x, y, z) order -> (..., 3, 3), in numpy."""
-    q = np.asarray(quaternion, dtype=float)
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    w, x, y, z = np.moveaxis(q, -1, 0)
-    return np.stack(
-        [
-            1 - 2 * (y * y + z * z),
-            2 * (x * y - w * z),
-            2 * (x * z + w * y),
-            2 * (x * y + w * z),
-            1 - 2 * (x * x + z * z),
-            2 * (y * z - w * x),
-            2 * (x * z - w * y),
-            2 * (y * z + w * x),
-            1 - 2 * (x * x + y * y),
-        ],
-        axis=-1,
-    ).reshape(*q.shape[:-1], 3, 3)

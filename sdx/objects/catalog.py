@@ -561,21 +561,31 @@ def _folder_entries(root: Path) -> tuple[str, list]:
     return "folder", found
 
 
+def mesh_file_entry(
+    path: str | Path,
+    object_id: str,
+    cls: str,
+    scale: float | None = None,
+    density: float = DEFAULT_DENSITY,
+) -> ObjectEntry:
+    """The entry of one mesh file (`object_id` is made file-name safe)."""
+    return ObjectEntry(
+        id=_safe_id(object_id),
+        cls=cls,
+        source=str(path),
+        license="",
+        reader=functools.partial(_read_file, str(path)),
+        path_label=str(path),
+        scale=scale,
+        density=density,
+    )
+
+
 def _file_set(
     paths: list[tuple[str, str, Path]], name: str, layout: str, scale: float | None, density: float
 ) -> ObjectSet:
     entries = [
-        ObjectEntry(
-            id=object_id,
-            cls=cls,
-            source=str(path),
-            license="",
-            reader=functools.partial(_read_file, str(path)),
-            path_label=str(path),
-            scale=scale,
-            density=density,
-        )
-        for object_id, cls, path in paths
+        mesh_file_entry(path, object_id, cls, scale, density) for object_id, cls, path in paths
     ]
     seen: set[str] = set()
     for entry in entries:

@@ -58,3 +58,13 @@ keypoints:
   ring_tip: {link: link_11.0_tip, xyz: [0, 0, 0]}
 
 mass: 0.9548                  # sum of the URDF's link masses
+
+# DexGraspBench's grasp files store this hand as MuJoCo Menagerie's Allegro (DexGraspBench
+# assets/hand/allegro/right_hand.xml): qpos = root xyz, root quat (w, x, y, z), then ffj0-3,
+# mfj0-3, rfj0-3, thj0-3. Its palm body is turned by quat (0, 1, 0, 1)/√2 in its root frame;
+# no joint turns the other way. Measured by FK of both models at 50 random joint vectors
+# (±0.5 rad): link frames agree to 0.04°, link origins exactly beyond constant offsets.
+dexgraspbench:
+  root_from_palm: {xyz: [0, 0, 0], quat: [0, 1, 0, 1]}
+  joints: [joint_0.0, joint_1.0, joint_2.0, joint_3.0, joint_4.0, joint_5.0, joint_6.0, joint_7.0,
+           joint_8.0, joint_9.0, joint_10.0, joint_11.0, joint_12.0, joint_13.0, joint_14.0, joint_15.0]

@@ -72,3 +72,15 @@ keypoints:
   little_tip: {link: lftip, xyz: [0, 0, 0]}
 
 mass: 0.611                   # sum of the URDF's link masses (the source's), forearm excluded
+
+# DexGraspBench's grasp files (and BODex's, Dexonomy's) store this hand as MuJoCo Menagerie's
+# Shadow (DexGraspBench assets/hand/shadow/right_hand.xml): qpos = root xyz, root quat (w, x, y,
+# z), then 22 joints in that file's order. Its root frame holds rh_palm 34 mm up z; four joints
+# turn the other way there. Measured by FK of both models at 50 random joint vectors (±0.5 rad):
+# link frames agree to 0.08°; link origins to 1.6 mm beyond constant per-link offsets (the
+# little finger sits 1.8 mm from Menagerie's, the thumb 0.4 mm; docs/hand-yaml.md).
+dexgraspbench:
+  root_from_palm: {xyz: [0, 0, 0.034], quat: [1, 0, 0, 0]}
+  joints: [FFJ4, FFJ3, FFJ2, FFJ1, MFJ4, MFJ3, MFJ2, MFJ1, RFJ4, RFJ3, RFJ2, RFJ1,
+           LFJ5, LFJ4, LFJ3, LFJ2, LFJ1, THJ5, THJ4, THJ3, THJ2, THJ1]
+  flipped: [FFJ4, MFJ4, THJ2, THJ1]

@@ -1,0 +1,1 @@
+"""Grasps to and from other tools' file layouts (`dexgraspbench`: BODex's, Dexonomy's and DexGraspBench's)."""
