@@ -397,7 +397,7 @@ def build_table(
             ours = (
                 [_format_measured(c, column_value(c, batches)) for c in measured_cols]
                 if batches
-                else [missing.get(name, "not run")] * len(measured_cols)
+                else [_short(missing.get(name, "not run"))] * len(measured_cols)
             )
             paper = paper_rows.get(name, {})
             spec_values = [
@@ -412,7 +412,7 @@ def build_table(
     caption = _fill(spec.caption, context)
     for name, reason in missing.items():
         if reason.startswith("failed"):
-            caption += f" {label(name, name)} {reason}."
+            caption += f" {label(name, name)} {reason.rstrip('.')}."
     source = spec.paper.get("source")
     if source:
         caption += f" Paper values: {source}."
