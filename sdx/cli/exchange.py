@@ -13,11 +13,14 @@ from pathlib import Path
 def add_parser(subparsers) -> None:
     ex = subparsers.add_parser(
         "export",
-        help="write a run's grasps in the MultiDex layout",
-        description="Write a run's grasps in the MultiDex (GenDexGrasp) layout with split files.",
+        help="write a run's grasps in the MultiDex or DexGraspBench layout",
+        description="Write a run's grasps in another tool's layout. multidex: the MultiDex "
+        "(GenDexGrasp) layout with split files. dexgraspbench: one .npy dict per grasp with the "
+        "objects' meshes and convex parts, as DexGraspBench (BODex's evaluator) reads them "
+        "(docs/simulation.md).",
     )
     ex.add_argument("run", type=Path, help="a folder written by `sdx synth` or `sdx bench`")
-    ex.add_argument("--format", default="multidex", choices=("multidex",))
+    ex.add_argument("--format", default="multidex", choices=("multidex", "dexgraspbench"))
     ex.add_argument("out", type=Path, help="output folder")
     ex.add_argument(
         "--select",
@@ -74,12 +77,18 @@ def add_parser(subparsers) -> None:
 
 
 def run_export(args) -> int:
-    from sdx.exchange.multidex import export_multidex
+    if args.format == "dexgraspbench":
+        from sdx.exchange.dexgraspbench import export_grasps as export
 
-    counts = export_multidex(args.run, args.out, args.select, args.objects)
+        wrote = "graspdata/<hand>/<method>/<object>/ and objects/"
+    else:
+        from sdx.exchange.multidex import export_multidex as export
+
+        wrote = "train_objects.json, test_objects.json"
+    counts = export(args.run, args.out, args.select, args.objects)
     for hand, count in sorted(counts.items()):
         print(f"{hand}: {count} grasps")
-    print(f"wrote {args.out} (train_objects.json, test_objects.json)")
+    print(f"wrote {args.out} ({wrote})")
     return 0
 
 

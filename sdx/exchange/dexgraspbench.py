@@ -247,3 +247,76 @@ def import_grasps(
         )
         out.append((entry, obj, batch))
     return out
+
+
+def write_object(obj, folder: Path) -> None:
+    """An sdx object as DexGraspBench reads one: `mesh/simplified.obj` (the prepared mesh in
+    the sdx object frame, metres), `urdf/meshes/convex_piece_NNN.obj` (the convex parts its
+    simulation uses) and `info/simplified.json` (mass, density and scale, from which it sets
+    its own mass; the centre of mass and the oriented box's extents)."""
+    from sdx.store import write_json_atomic
+
+    (folder / "mesh").mkdir(parents=True, exist_ok=True)
+    obj.mesh.export(folder / "mesh" / "simplified.obj")
+    parts = folder / "urdf" / "meshes"
+    parts.mkdir(parents=True, exist_ok=True)
+    for i, part in enumerate(obj.convex_parts()):
+        part.export(parts / f"convex_piece_{i:03d}.obj")
+    info = {
+        "gravity_center": [float(v) for v in obj.mesh.center_mass],
+        "obb": [float(v) for v in obj.mesh.bounding_box_oriented.primitive.extents],
+        "scale": 1.0,
+        "density": float(obj.density),
+        "mass": float(obj.mass),
+    }
+    write_json_atomic(folder / "info" / "simplified.json", info)
+
+
+def export_grasps(
+    run: Path, out: Path, select: str = "admitted", objects: str | None = None
+) -> dict[str, int]:
+    """Write the chosen grasps of `run` in DexGraspBench's layout under `out`; returns the grasps
+    written per hand.
+
+        out/objects/<object>/{mesh,urdf/meshes,info}                    each object once
+        out/graspdata/<hand>/<method>/<object>/scale1_pose000/<i>.npy  one file per grasp
+
+    `obj_path` is `objects/<object>`, relative to `out` (run DexGraspBench from `out`, or import
+    the files back with `sdx import dexgraspbench out/graspdata/<hand>/<method>`); `obj_scale` 1,
+    `obj_pose` the identity: the world is the sdx object frame."""
+    import torch
+
+    from sdx.exchange.runs import selected_batches
+    from sdx.hands import load_hand
+    from sdx.objects import find_object
+
+    out = Path(out)
+    counts: dict[str, int] = {}
+    hands: dict[str, object] = {}
+    written: set[str] = set()
+    for hand_name, batch, chosen in selected_batches(run, select):
+        hand = hands.setdefault(hand_name, load_hand(hand_name, dtype=torch.float64))
+        layout_of(hand)
+        obj_path = f"objects/{batch.object_id}"
+        if batch.object_id not in written:
+            write_object(find_object(batch.object_id, objects).load(), out / obj_path)
+            written.add(batch.object_id)
+        joints = {
+            "pregrasp_qpos": (chosen.pregrasp_wrist, chosen.pregrasp_joints),
+            "grasp_qpos": (chosen.grasp_wrist, chosen.grasp_joints),
+            "squeeze_qpos": (chosen.grasp_wrist, chosen.squeeze_joints),
+        }
+        qpos = {key: hand_to_qpos(hand, w.numpy(), j.numpy()) for key, (w, j) in joints.items()}
+        folder = out / "graspdata" / hand_name / batch.method / batch.object_id / "scale1_pose000"
+        folder.mkdir(parents=True, exist_ok=True)
+        start = len(list(folder.glob("*.npy")))
+        for i in range(len(chosen)):
+            data = {
+                "obj_path": obj_path,
+                "obj_scale": 1.0,
+                "obj_pose": np.array([0.0, 0, 0, 1, 0, 0, 0]),
+                **{key: value[i].astype(np.float32) for key, value in qpos.items()},
+            }
+            np.save(folder / f"{start + i}.npy", data, allow_pickle=True)
+        counts[hand_name] = counts.get(hand_name, 0) + len(chosen)
+    return counts

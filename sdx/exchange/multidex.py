@@ -21,6 +21,7 @@ import numpy as np
 import torch
 
 from sdx.errors import UserError
+from sdx.exchange.runs import selected_batches
 from sdx.grasp import GraspBatch, baseline_keyframes
 from sdx.transforms import homogeneous, rotation_exp, rotation_log
 
@@ -33,35 +34,6 @@ MULTIDEX_NAMES = {
 }
 """sdx hand name -> MultiDex folder name (other hands keep their sdx name)."""
 TRAIN_SHARE = 0.8
-SELECTIONS = {"admitted": "admitted", "fc": "fc_success", "all": None}
-
-
-def _result_files(run: Path) -> list[tuple[str, Path]]:
-    """(hand, result file) for a synth run folder or a bench folder (one run store per hand)."""
-    found = []
-    stores = (
-        [run]
-        if (run / "results").is_dir()
-        else [p for p in sorted(run.iterdir()) if (p / "results").is_dir()]
-    )
-    for store in stores:
-        config = (
-            json.loads((store / "config.json").read_text())
-            if (store / "config.json").exists()
-            else {}
-        )
-        hand = (
-            config.get("hand", {}).get("name")
-            if isinstance(config.get("hand"), dict)
-            else config.get("hand")
-        )
-        for path in sorted((store / "results").glob("*/*.npz")):
-            found.append((hand or GraspBatch.load(path).hand, path))
-    if not found:
-        raise UserError(
-            f"{run} has no result files; point at a folder written by `sdx synth` or `sdx bench`."
-        )
-    return found
 
 
 def split_objects(object_ids: list[str]) -> tuple[list[str], list[str]]:
@@ -78,26 +50,12 @@ def export_multidex(
     from sdx.metrics.multidex import contact_map
     from sdx.objects import find_object
 
-    if select not in SELECTIONS:
-        raise UserError(f"--select must be one of {', '.join(SELECTIONS)}, got {select!r}.")
-    record = SELECTIONS[select]
     counts: dict[str, int] = {}
     object_ids: set[str] = set()
     hands: dict[str, object] = {}
-    for hand_name, path in _result_files(run):
-        batch = GraspBatch.load(path, dtype=torch.float64)
-        if record is not None and record not in batch.records:
-            raise UserError(
-                f"{path} has no `{record}` records; run `sdx admit` first or pass --select all."
-            )
-        keep = (
-            np.ones(len(batch), bool) if record is None else np.asarray(batch.records[record], bool)
-        )
-        if not keep.any():
-            continue
+    for hand_name, batch, chosen in selected_batches(run, select):
         hand = hands.setdefault(hand_name, load_hand(hand_name, dtype=torch.float64))
         obj = find_object(batch.object_id, objects).load()
-        chosen = batch.select(keep)
         state = hand.forward_kinematics(chosen.grasp_joints, chosen.grasp_wrist)
         verts = obj.surface_points.double()
         normals = obj.surface_normals.double()
