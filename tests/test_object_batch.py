@@ -143,3 +143,50 @@ def test_synthesize_many_is_synthesize_per_object(xhand, method):
         alone = synthesize(xhand, obj, spec, 3, seed=1)
         np.testing.assert_allclose(batch.grasp_joints, alone.grasp_joints, rtol=0, atol=1e-4)
         np.testing.assert_allclose(batch.grasp_wrist, alone.grasp_wrist, rtol=0, atol=1e-4)
+
+
+def test_spheres_far_from_the_box_are_not_queried_and_change_nothing(xhand, tmp_path):
+    """`terms.sphere_distances` queries only centres near each object's bounding box; where the
+    hinge can be nonzero it reads exactly the full query, and hand_in_object, value and
+    gradient, is that of querying every centre."""
+    from sdx.objects.catalog import mesh_file_entry
+
+    objects = []
+    for i, extents in enumerate(((0.06, 0.04, 0.05), (0.08, 0.05, 0.03))):
+        path = tmp_path / f"box_{i}.stl"
+        trimesh.creation.box(extents=extents).export(path)
+        objects.append(mesh_file_entry(path, f"box_{i}", "box").load())
+    batch = ObjectBatch(objects, [6, 6])
+    generator = torch.Generator().manual_seed(4)
+    wrist = torch.eye(4).repeat(12, 1, 1)
+    wrist[:, :3, :3] = torch.linalg.qr(torch.randn(12, 3, 3, generator=generator))[0]
+    wrist[:, :3, 3] = torch.tensor([0.0, 0.0, 0.02]) + 0.06 * torch.randn(
+        12, 3, generator=generator
+    )
+    share = torch.rand(12, 1, generator=generator)
+    z = (
+        xhand.preset("open") + share * (xhand.preset("closed") - xhand.preset("open"))
+    ).requires_grad_(True)
+
+    def state():
+        return xhand.forward_kinematics(xhand.joints_from_actuated(z), wrist)
+
+    radii = xhand.sphere_radii
+    full = batch.sdf(state().sphere_centers)[0]
+    fast = terms.sphere_distances(xhand, state(), batch, radii)
+    queried = fast == full
+    assert bool((~queried).any()) and bool(queried.any())
+    assert bool(queried[full < radii + terms.BOX_SLACK / 2].all())
+    assert bool((fast[~queried] > (radii + terms.BOX_SLACK).expand_as(fast)[~queried]).all())
+    dense = torch.relu(radii - full).sum(-1) + terms.gap_points_in_object(
+        xhand, state(), batch, full
+    )
+    assert dense.sum() > 1e-3  # some placements penetrate
+    culled = terms.hand_in_object(xhand, state(), batch)
+    assert torch.allclose(culled, dense.detach(), rtol=0, atol=1e-9)
+    (g_culled,) = torch.autograd.grad(culled.sum(), z)
+    dense = torch.relu(radii - batch.sdf(state().sphere_centers)[0]).sum(
+        -1
+    ) + terms.gap_points_in_object(xhand, state(), batch, full)
+    (g_dense,) = torch.autograd.grad(dense.sum(), z)
+    assert torch.allclose(g_culled, g_dense, rtol=1e-6, atol=1e-9)

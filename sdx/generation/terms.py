@@ -25,11 +25,49 @@ f(p) + |x − p| from the nearest grid point p, which overstates the distance by
 2 mm at the 20-45 mm a gap point lies from its sphere's centre (default 25 mm grid padding)."""
 
 
+BOX_SLACK = 0.003
+"""A sphere is queried when its centre lies within its reach plus this (m) of the object's
+bounding box: more than the grid SDF's error inside its grid (under 1 mm), which it may read
+below the true distance; beyond the grid the reading only overstates it."""
+
+
+def sphere_distances(hand, state, obj, reach: torch.Tensor | float = 0.0) -> torch.Tensor:
+    """(B, K) the object's sdf at the collision spheres' centres, where it matters: a centre
+    more than `reach` (m; (K,) or a float) + `BOX_SLACK` from the object's bounding box is not
+    queried and gets its distance to the box instead, a value the sdf there is not below (the
+    object lies inside its box). A term that vanishes beyond `reach`, such as relu(r − sdf)
+    with reach r, gets exactly the values of querying every centre, at the cost of the near
+    ones: at a grasp 17–44 % of XHand's centres lie that close to the box, fewer on the way.
+    Objects without a mesh (analytic shapes) are queried everywhere."""
+    centres = state.sphere_centers
+    mesh = getattr(obj, "mesh", None)
+    if isinstance(obj, ObjectBatch):
+        box = obj.boxes(centres.dtype)
+    elif mesh is not None:
+        bounds = torch.as_tensor(mesh.bounds, dtype=centres.dtype)
+        box = bounds[None, :1], bounds[None, 1:]
+    else:
+        box = None
+    if box is None:
+        return obj.sdf(centres)[0]
+    with torch.no_grad():
+        low, high = box
+        outside = (torch.clamp(low - centres, min=0) + torch.clamp(centres - high, min=0)).norm(
+            dim=-1
+        )
+        batch, sphere = (outside < torch.as_tensor(reach, dtype=centres.dtype) + BOX_SLACK).nonzero(
+            as_tuple=True
+        )
+    near = centres[batch, sphere]
+    d, _ = obj.sdf(near, rows=batch) if isinstance(obj, ObjectBatch) else obj.sdf(near)
+    return outside.index_put((batch, sphere), d)
+
+
 def hand_in_object(hand, state, obj, smoothing: float = 0.0) -> torch.Tensor:
     """(B,) how deep the hand lies inside the object (m): Σ over the collision spheres of
     r − sdf(c), plus `gap_points_in_object`; with `smoothing` (m) > 0 each depth goes through
     `smooth_hinge`."""
-    d, _ = obj.sdf(state.sphere_centers)
+    d = sphere_distances(hand, state, obj, hand.sphere_radii)
     spheres = smooth_hinge(hand.sphere_radii - d, smoothing).sum(-1)
     return spheres + gap_points_in_object(hand, state, obj, d, smoothing)
 
@@ -40,8 +78,8 @@ def gap_points_in_object(
     """(B,) Σ over the hand's gap points (`HandState.gap_points`: points on primitive edges the
     spheres miss) of their depth inside the object, −sdf(x) (m), through `smooth_hinge`.
 
-    sphere_distance (B, K): the object's sdf at `state.sphere_centers`, when the caller has it
-    (None: queried here). Since an SDF changes by at most the distance moved, a point is queried
+    sphere_distance (B, K): the object's sdf at `state.sphere_centers`, or a value it is not
+    below (`sphere_distances`), when the caller has it (None: queried here). Since an SDF changes by at most the distance moved, a point is queried
     only where sdf(centre) − ‖x − centre‖ for its link's nearest sphere is below
     `GAP_QUERY_MARGIN`: points far from the object cost a gather, not a query.
     """
@@ -50,7 +88,9 @@ def gap_points_in_object(
         return out
     with torch.no_grad():
         if sphere_distance is None:
-            sphere_distance, _ = obj.sdf(state.sphere_centers)
+            sphere_distance = sphere_distances(
+                hand, state, obj, hand._gap_reach.max() + GAP_QUERY_MARGIN
+            )
         bound = sphere_distance.detach()[:, hand._gap_sphere] - hand._gap_reach
         batch, point = (bound < GAP_QUERY_MARGIN).nonzero(as_tuple=True)
     links = state.link_matrices

@@ -153,6 +153,17 @@ class ObjectBatch:
         centres = torch.stack([object_centre(o, dtype) for o in self.objects])
         return centres[self.owner][:, None]
 
+    def boxes(self, dtype: torch.dtype) -> tuple[torch.Tensor, torch.Tensor] | None:
+        """Each candidate's object's axis-aligned bounding box, (low, high) each (B, 1, 3), or
+        (1, 1, 3) for one object; None when an object has no mesh (analytic test shapes)."""
+        meshes = [getattr(o, "mesh", None) for o in self.objects]
+        if any(m is None for m in meshes):
+            return None
+        bounds = torch.as_tensor(np.stack([m.bounds for m in meshes]), dtype=dtype)  # (G, 2, 3)
+        if len(self.objects) > 1:
+            bounds = bounds[self.owner]
+        return bounds[:, :1], bounds[:, 1:]
+
     def half_diagonals(self, dtype: torch.dtype) -> torch.Tensor:
         """(B, 1, 1) half the oriented bounding box diagonal of each candidate's object (m)."""
         lengths = torch.tensor([obb_half_diagonal(o) for o in self.objects], dtype=dtype)
