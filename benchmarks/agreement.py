@@ -59,6 +59,11 @@ def main() -> None:
         "--tests", default=DEFAULT_TESTS, help=f"simulator:protocol,... ({DEFAULT_TESTS})"
     )
     parser.add_argument("--limit", type=int, help="at most this many result files")
+    parser.add_argument(
+        "--sapien-iterations",
+        type=int,
+        help="PhysX position iterations of the SAPIEN tests (default: the plugin's)",
+    )
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
     args = parser.parse_args()
 
@@ -72,7 +77,12 @@ def main() -> None:
     from sdx.text import format_table
 
     tests = [tuple(t.split(":")) for t in args.tests.split(",")]
-    simulators = {name: load_simulator(name) for name in {s for s, _ in tests}}
+    options = {"sapien": {}}
+    if args.sapien_iterations is not None:
+        options["sapien"]["solver_position_iterations"] = args.sapien_iterations
+    simulators = {
+        name: load_simulator(name, **options.get(name, {})) for name in {s for s, _ in tests}
+    }
     files = [
         (hand, path)
         for hand, path in result_files(args.run)
@@ -101,6 +111,7 @@ def main() -> None:
     count = len(next(iter(verdicts.values())))
     report = {
         "run": str(args.run),
+        "simulator_options": options,
         "candidates": count,
         "tests": {
             f"{s}:{p}": {"success": float(np.mean(verdicts[(s, p)])), "seconds": seconds[(s, p)]}
