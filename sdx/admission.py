@@ -38,7 +38,8 @@ from typing import Any, TextIO
 import numpy as np
 import torch
 
-from sdx.arm import ReachConfig, TableScene, check_reach, lift_keyframe, load_ur5e, mount_transform
+from sdx.arm import ReachConfig, TableScene, check_reach, lift_keyframe, load_ur5e
+from sdx.arm.scene import hand_mount
 from sdx.errors import UserError
 from sdx.grasp import GraspBatch
 from sdx.metrics.contacts import CONTACT_THRESHOLD
@@ -242,7 +243,7 @@ def admit_batch(
     arm = arm if arm is not None else load_ur5e()
     scene = config.scene
     sim_hand = SimHand.from_hand(hand)
-    tool_from_palm = mount_transform(sim_hand.mount, sim_hand.fingers_axis, sim_hand.approach)
+    tool_from_palm = hand_mount(hand)
     ik_rows = np.flatnonzero(failed == "")
     a_ik = np.zeros(count, dtype=bool)
     ik_reason = np.array([f"skipped: failed {g}" if g else "" for g in failed], dtype=object)

@@ -18,6 +18,7 @@ from sdx.arm import (
     mount_transform,
     solve_ik,
 )
+from sdx.registry import find_plugins
 from sdx.transforms import rotation_angle_between
 
 
@@ -137,3 +138,24 @@ def test_reach_check_detects_the_arm_hitting_the_object(arm):
         arm, scene, np.eye(4), path, pillar, ReachConfig(), torch.Generator().manual_seed(0)
     )
     assert not bool(result.ik_valid[0]) and "object" in result.reason[0]
+
+
+@pytest.mark.parametrize("name", sorted(find_plugins("sdx.hands")))
+def test_the_hand_mount_keeps_every_hand_in_front_of_the_flange(name):
+    """A hand that declares no mount is moved out along the flange axis until none of its
+    collision primitives at the open preset lies behind the flange face; a declared mount is
+    used as it is."""
+    from sdx.arm.scene import hand_mount
+    from sdx.hands import load_hand
+    from sdx.objects.support import SupportPlane, primitive_heights
+
+    hand = load_hand(name)
+    pose = hand_mount(hand)
+    if hand.config.mount is not None:
+        np.testing.assert_array_equal(pose, hand.config.mount)
+        return
+    wrist = torch.as_tensor(pose, dtype=hand.dtype)[None]
+    state = hand.forward_kinematics(hand.joints_from_actuated(hand.preset("open")[None]), wrist)
+    heights = primitive_heights(hand, state, SupportPlane(np.array([0.0, 0.0, 1.0]), 0.0))
+    assert float(heights.min()) > -1e-6  # nothing behind the flange face
+    assert float(heights.min()) < 1e-3  # and flush with it, not further out

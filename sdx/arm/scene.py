@@ -103,3 +103,33 @@ def mount_transform(
     pose = np.eye(4)
     pose[:3, :3] = palm_axes.T  # tool_from_palm rotation
     return pose
+
+
+FLANGE_CLEARANCE = 0.0
+"""How far in front of the flange face (m) the default mount puts the hand's rearmost point."""
+
+
+def hand_mount(hand) -> np.ndarray:
+    """The palm's pose in the tool0 frame for an sdx `Hand`: its hand.yaml `mount` when it
+    declares one, else `mount_transform`'s default orientation moved out along the flange axis
+    until no collision primitive of the hand at its open preset lies behind the flange face.
+
+    Without that shift, a hand whose palm origin sits near its finger roots starts inside the
+    arm: the Allegro's palm reaches 95 mm behind its origin and its thumb links 84–90 mm, so on
+    the UR5e its thumb began inside the wrist and was jammed at its joint limit in SAPIEN.
+    """
+    config = hand.config
+    if config.mount is not None:
+        return mount_transform(config.mount)
+    import torch
+
+    from sdx.objects.support import SupportPlane, primitive_heights
+
+    pose = mount_transform(None, config.fingers_axis, config.approach)
+    wrist = torch.as_tensor(pose, dtype=hand.dtype)[None]
+    state = hand.forward_kinematics(hand.joints_from_actuated(hand.preset("open")[None]), wrist)
+    flange = SupportPlane(np.array([0.0, 0.0, 1.0]), 0.0)
+    heights = primitive_heights(hand, state, flange)
+    behind = float(-heights.min()) if heights.numel() else 0.0
+    pose[2, 3] += max(0.0, behind + FLANGE_CLEARANCE)
+    return pose
