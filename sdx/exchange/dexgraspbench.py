@@ -17,7 +17,8 @@ where T_sdx←source is the shift of the object frame (sdx puts the origin at th
 bottom face of the scaled mesh's bounding box, `GraspObject.origin_in_source`).
 
     >>> files = find_grasp_files("DexGraspBench/output/example_shadow/graspdata")
-    >>> for entry, batch in import_grasps(files, load_hand("shadow"), root="DexGraspBench"): ...
+    >>> for entry, obj, batch in import_grasps(files, load_hand("shadow"), root="DexGraspBench"):
+    ...     evaluate_batch(hand, obj, batch)
 
 The files are pickles: `np.load(..., allow_pickle=True)` runs code a file carries, so read
 only files from a source you trust (DexGraspBench's loader does the same).
@@ -25,8 +26,8 @@ only files from a source you trust (DexGraspBench's loader does the same).
 
 from __future__ import annotations
 
-import functools
 from collections import defaultdict
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -96,6 +97,14 @@ def read_grasp_file(path: Path, joints: int) -> GraspFile:
                 f"{joints} joints) for this hand, got shape {value.shape}; is it another hand's file?"
             )
         qpos[key] = value
+    grasp_root, squeeze_root = qpos["grasp_qpos"][:7], qpos["squeeze_qpos"][:7]
+    apart = np.abs(squeeze_root - grasp_root)
+    apart[3:] = np.minimum(apart[3:], np.abs(squeeze_root[3:] + grasp_root[3:]))  # q ~ -q
+    if apart.max() > SAME_ROOT:
+        raise UserError(
+            f"{path}: the squeeze root differs from the grasp root by {apart.max():.2g}; sdx's "
+            "squeeze keyframe keeps the grasp's wrist, so it cannot hold this grasp."
+        )
     pose = np.asarray(data["obj_pose"], dtype=np.float64)
     if pose.shape != (7,):
         raise UserError(
@@ -118,6 +127,7 @@ def _pose(xyz, wxyz) -> np.ndarray:
 
 
 def layout_of(hand):
+    """The hand's declared `DexGraspBenchLayout`, or a UserError naming its hand.yaml."""
     layout = hand.config.dexgraspbench
     if layout is None:
         raise UserError(
@@ -193,60 +203,58 @@ def object_entry(root: Path, obj_path: str, scale: float):
 
 def import_grasps(
     files: list[Path], hand, root: str | Path | None = None, method: str = "imported"
-):
-    """Read grasp files for `hand`, grouped by object and scale: a list of (ObjectEntry, its
-    loaded object, GraspBatch) with the keyframes in the sdx object frame, in file order."""
-    import torch
-
+) -> Iterator[tuple]:
+    """Read grasp files for `hand` (every file is read and checked first: a bad one is a
+    UserError before anything is returned), grouped by object and scale. Returns an iterator of
+    (ObjectEntry, its loaded object, GraspBatch) with the keyframes in the sdx object frame, in
+    file order; each object is loaded when its group comes."""
     layout_of(hand)
     groups: dict[tuple, list[GraspFile]] = defaultdict(list)
     for path in files:
         grasp = read_grasp_file(path, len(hand.joint_names))
         groups[(grasp.obj_path, grasp.obj_scale, tuple(grasp.obj_pose))].append(grasp)
-    out = []
-    for (obj_path, scale, obj_pose), grasps in groups.items():
-        entry = object_entry(resolve_root(files, obj_path, root), obj_path, scale)
-        obj = entry.load()
-        sdx_from_world = np.eye(4)
-        sdx_from_world[:3, 3] = -np.asarray(obj.origin_in_source, dtype=np.float64)
-        sdx_from_world = sdx_from_world @ np.linalg.inv(
-            _pose(np.array(obj_pose[:3]), np.array(obj_pose[3:]))
-        )
-        frames = {}
-        for key in KEYFRAMES:
-            wrist, joints = qpos_to_hand(hand, np.stack([g.qpos[key] for g in grasps]))
-            frames[key] = (sdx_from_world @ wrist, joints)
-        moved = np.abs(frames["squeeze_qpos"][0] - frames["grasp_qpos"][0]).max(axis=(1, 2))
-        if (moved > SAME_ROOT).any():
-            bad = grasps[int(moved.argmax())].path
-            raise UserError(
-                f"{bad}: the squeeze root differs from the grasp root by {moved.max():.2g}; sdx's "
-                "squeeze keyframe keeps the grasp's wrist, so it cannot hold this grasp."
-            )
-        tensor = functools.partial(torch.as_tensor, dtype=torch.float64)
-        from sdx.grasp import GraspBatch
+    roots = {key[0]: resolve_root(files, key[0], root) for key in groups}
+    return (
+        _group_batch(hand, roots[key[0]], *key, grasps, method) for key, grasps in groups.items()
+    )
 
-        batch = GraspBatch(
-            hand=hand.name,
-            object_id=entry.id,
-            method=method,
-            joint_names=tuple(hand.joint_names),
-            grasp_wrist=tensor(frames["grasp_qpos"][0]),
-            grasp_joints=tensor(frames["grasp_qpos"][1]),
-            pregrasp_wrist=tensor(frames["pregrasp_qpos"][0]),
-            pregrasp_joints=tensor(frames["pregrasp_qpos"][1]),
-            squeeze_joints=tensor(frames["squeeze_qpos"][1]),
-            meta={
-                "imported_from": "dexgraspbench",
-                "files": [str(g.path) for g in grasps],
-                "obj_path": obj_path,
-                "obj_scale": scale,
-                "obj_pose": list(obj_pose),
-                "object_source": entry.source,
-            },
-        )
-        out.append((entry, obj, batch))
-    return out
+
+def _group_batch(hand, root: Path, obj_path, scale, obj_pose, grasps, method):
+    import torch
+
+    from sdx.grasp import GraspBatch
+
+    entry = object_entry(root, obj_path, scale)
+    obj = entry.load()  # a mesh sdx cannot use raises MeshRejected, a UserError naming the file
+    sdx_from_world = np.eye(4)
+    sdx_from_world[:3, 3] = -np.asarray(obj.origin_in_source, dtype=np.float64)
+    sdx_from_world = sdx_from_world @ np.linalg.inv(
+        _pose(np.array(obj_pose[:3]), np.array(obj_pose[3:]))
+    )
+    frames = {}
+    for key in KEYFRAMES:
+        wrist, joints = qpos_to_hand(hand, np.stack([g.qpos[key] for g in grasps]))
+        frames[key] = (torch.as_tensor(sdx_from_world @ wrist), torch.as_tensor(joints))
+    batch = GraspBatch(
+        hand=hand.name,
+        object_id=entry.id,
+        method=method,
+        joint_names=tuple(hand.joint_names),
+        grasp_wrist=frames["grasp_qpos"][0],
+        grasp_joints=frames["grasp_qpos"][1],
+        pregrasp_wrist=frames["pregrasp_qpos"][0],
+        pregrasp_joints=frames["pregrasp_qpos"][1],
+        squeeze_joints=frames["squeeze_qpos"][1],
+        meta={
+            "imported_from": "dexgraspbench",
+            "files": [str(g.path) for g in grasps],
+            "obj_path": obj_path,
+            "obj_scale": scale,
+            "obj_pose": list(obj_pose),
+            "object_source": entry.source,
+        },
+    )
+    return entry, obj, batch
 
 
 def write_object(obj, folder: Path) -> None:
