@@ -57,7 +57,6 @@ contacts:
 keypoints:
   wrist: {link: gripper_palm}
 friction: 0.8
-mount: {xyz: [0, 0, 0], rpy: [0, 0, 0]}
 """
 
 

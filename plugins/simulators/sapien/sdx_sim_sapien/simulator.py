@@ -50,6 +50,15 @@ from sdx.simulation.verdicts import (
     pose_change,
 )
 
+POSITION_ITERATIONS = {"lift": 32, "dexgraspnet": 32, "multidex": 8}
+"""PhysX TGS position iterations per protocol. At PhysX's usual 8 a grasp's contacts are not
+converged and grasps slip (docs/simulation.md, "Do the engines agree?"): at 32, Shadow BODex
+grasps on the UR5e lift 11 of 14 instead of 1 of 14, SAPIEN's floating lift agrees with
+MuJoCo's on 88.0 % of sdx's Allegro BODex grasps instead of 79.5 % (κ 0.76, was 0.59), and
+DexGraspNet's gravity test passes 66.2 % of 80 BODex Shadow grasps instead of 1.2 %; a rollout
+costs 2.5–3.5× as much. The MultiDex test keeps 8: its verdicts moved 93.8 → 96.2 % at 3× the
+cost, and the bench's MultiDex table runs it on every candidate."""
+
 
 @dataclass(frozen=True)
 class DriveGains:
@@ -117,6 +126,7 @@ class _Scene:
         friction: float,
         table: bool,
         arm: ArmPlan | None,
+        iterations: int,
     ) -> None:
         import sapien
 
@@ -179,7 +189,7 @@ class _Scene:
                             groups[2] |= 1
                             shape.set_collision_groups(groups)
             articulation.set_sleep_threshold(0.0)
-            articulation.set_solver_position_iterations(sim.solver_position_iterations)
+            articulation.set_solver_position_iterations(iterations)
             # Loaded articulations sit at the world origin, inside slot 0: move each to its own slot.
             self.rest_root = (
                 arm.base_pose
@@ -213,7 +223,7 @@ class _Scene:
                 shape.set_contact_offset(sim.contact_offset)
                 body.attach(shape)
             body.set_sleep_threshold(0.0)
-            body.set_solver_position_iterations(sim.solver_position_iterations)
+            body.set_solver_position_iterations(iterations)
             entity.add_component(body)
             entity.set_pose(sapien.Pose(self._shifted(placement, offset)))
             self.scene.add_entity(entity)
@@ -405,7 +415,7 @@ class SapienSimulator:
         slots: int = 8,
         slot_spacing: float = 3.0,
         table_friction: float = 0.5,
-        solver_position_iterations: int = 8,
+        solver_position_iterations: int | None = None,
         contact_offset: float = 0.004,
         hand_contact_offset: float = 0.001,
         workers: int = 1,
@@ -414,7 +424,7 @@ class SapienSimulator:
     ) -> None:
         """`slots`: candidates per scene (at most 32); `slot_spacing` (m) between them.
         `solver_position_iterations`: PhysX TGS position iterations of every articulation and
-        object. `contact_offset` (m): the object's contact offset; `hand_contact_offset` (m): every
+        object (None: `POSITION_ITERATIONS` per protocol). `contact_offset` (m): the object's contact offset; `hand_contact_offset` (m): every
         hand and arm shape's (see below). `workers`: processes that run chunks in parallel."""
         self.schedule = schedule
         self.slots = int(slots)
@@ -422,7 +432,9 @@ class SapienSimulator:
             raise ValueError("slots must be 1..32 (one SAPIEN collision-group bit each)")
         self.slot_spacing = float(slot_spacing)
         self.table_friction = float(table_friction)
-        self.solver_position_iterations = int(solver_position_iterations)
+        self.solver_position_iterations = (
+            None if solver_position_iterations is None else int(solver_position_iterations)
+        )
         # PhysX makes a contact pair when two shapes are closer than the sum of their contact
         # offsets (its default is 2 cm per shape). Object 4 mm + hand 1 mm: hand-object contacts start
         # 5 mm out, ahead of the <= 1 mm/step finger motions at 240 Hz. The hand's own offset is kept
@@ -461,7 +473,7 @@ class SapienSimulator:
             "schedule": self.schedule.record(),
             "table_friction": self.table_friction,
             "friction_combine": "average (PhysX default)",
-            "solver_position_iterations": self.solver_position_iterations,
+            "solver_position_iterations": {p: self.iterations(p) for p in self.protocols},
             "contact_offset_m": self.contact_offset,
             "hand_contact_offset_m": self.hand_contact_offset,
             "slots_per_scene": self.slots,
@@ -591,11 +603,25 @@ class SapienSimulator:
             else disturbance.friction
         )
         scene = _Scene(
-            self, hand, obj, len(chunk), schedule.physics_hz, friction, disturbance is None, arm
+            self,
+            hand,
+            obj,
+            len(chunk),
+            schedule.physics_hz,
+            friction,
+            disturbance is None,
+            arm,
+            self.iterations(protocol),
         )
         if disturbance is None:
             return self._lift(scene, schedule, keyframes, chunk, arm, record)
         return self._disturb(scene, schedule, disturbance, keyframes, chunk)
+
+    def iterations(self, protocol: str) -> int:
+        """PhysX position iterations of `protocol`'s scenes."""
+        if self.solver_position_iterations is not None:
+            return self.solver_position_iterations
+        return POSITION_ITERATIONS[protocol]
 
     def _worker_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
@@ -648,7 +674,7 @@ class SapienSimulator:
             "phase_durations_s": schedule.durations(),
             "lift_height_m": schedule.lift_height,
             "lift_threshold_m": schedule.lift_threshold,
-            "solver_position_iterations": self.solver_position_iterations,
+            "solver_position_iterations": self.iterations(protocol),
             "on_arm": on_arm,
             "hand": hand.name,
             "object": obj.name,
