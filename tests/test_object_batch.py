@@ -173,7 +173,7 @@ def test_spheres_far_from_the_box_are_not_queried_and_change_nothing(xhand, tmp_
 
     radii = xhand.sphere_radii
     full = batch.sdf(state().sphere_centers)[0]
-    fast = terms.sphere_distances(xhand, state(), batch, radii)
+    fast = terms.sphere_distances(state(), batch, radii)
     queried = fast == full
     assert bool((~queried).any()) and bool(queried.any())
     assert bool(queried[full < radii + terms.BOX_SLACK / 2].all())

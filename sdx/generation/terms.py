@@ -31,7 +31,7 @@ bounding box: more than the grid SDF's error inside its grid (under 1 mm), which
 below the true distance; beyond the grid the reading only overstates it."""
 
 
-def sphere_distances(hand, state, obj, reach: torch.Tensor | float = 0.0) -> torch.Tensor:
+def sphere_distances(state, obj, reach: torch.Tensor | float = 0.0) -> torch.Tensor:
     """(B, K) the object's sdf at the collision spheres' centres, where it matters: a centre
     more than `reach` (m; (K,) or a float) + `BOX_SLACK` from the object's bounding box is not
     queried and gets its distance to the box instead, a value the sdf there is not below (the
@@ -67,7 +67,7 @@ def hand_in_object(hand, state, obj, smoothing: float = 0.0) -> torch.Tensor:
     """(B,) how deep the hand lies inside the object (m): Σ over the collision spheres of
     r − sdf(c), plus `gap_points_in_object`; with `smoothing` (m) > 0 each depth goes through
     `smooth_hinge`."""
-    d = sphere_distances(hand, state, obj, hand.sphere_radii)
+    d = sphere_distances(state, obj, hand.sphere_radii)
     spheres = smooth_hinge(hand.sphere_radii - d, smoothing).sum(-1)
     return spheres + gap_points_in_object(hand, state, obj, d, smoothing)
 
@@ -79,18 +79,17 @@ def gap_points_in_object(
     spheres miss) of their depth inside the object, −sdf(x) (m), through `smooth_hinge`.
 
     sphere_distance (B, K): the object's sdf at `state.sphere_centers`, or a value it is not
-    below (`sphere_distances`), when the caller has it (None: queried here). Since an SDF changes by at most the distance moved, a point is queried
-    only where sdf(centre) − ‖x − centre‖ for its link's nearest sphere is below
-    `GAP_QUERY_MARGIN`: points far from the object cost a gather, not a query.
+    below (`sphere_distances`), when the caller has it (None: queried here). Since an SDF
+    changes by at most the distance moved, a point is queried only where sdf(centre) −
+    ‖x − centre‖ for its link's nearest sphere is below `GAP_QUERY_MARGIN`: points far from the
+    object cost a gather, not a query.
     """
     out = state.link_matrices.new_zeros(state.batch_size)
     if hand._gap_xyz.shape[0] == 0:
         return out
     with torch.no_grad():
         if sphere_distance is None:
-            sphere_distance = sphere_distances(
-                hand, state, obj, hand._gap_reach.max() + GAP_QUERY_MARGIN
-            )
+            sphere_distance = sphere_distances(state, obj, hand._gap_reach.max() + GAP_QUERY_MARGIN)
         bound = sphere_distance.detach()[:, hand._gap_sphere] - hand._gap_reach
         batch, point = (bound < GAP_QUERY_MARGIN).nonzero(as_tuple=True)
     links = state.link_matrices

@@ -458,7 +458,7 @@ class _Problem:
         # Hand–object: BODex's cost on the collision spheres, then what the spheres miss
         # (the primitives' edges, and object samples inside the exact primitives) as depth.
         margin = torch.where(self.on_tip, tip_distance, other_distance).to(x.dtype)
-        sphere_distance = terms.sphere_distances(hand, state, self.obj, margin + hand.sphere_radii)
+        sphere_distance = terms.sphere_distances(state, self.obj, margin + hand.sphere_radii)
         spheres = terms.smooth_hinge(margin - sphere_distance + hand.sphere_radii, activation)
         parts["collision"] = (
             spheres.sum(-1)
