@@ -8,7 +8,8 @@ at 240 Hz physics / 60 Hz control) of the hand (XHand) on a YCB object (ycb_util
 convex hull as the collision shape), from the side grasps of `side_grasps`: contact-free at
 pregrasp, the fingers closing onto the object. They are throughput probes, not synthesized
 grasps; the outcome column only shows the rollouts are real. SAPIEN is measured with the
-settings it had before the throughput work, with today's defaults, and with worker processes.
+settings it had before the throughput work, at the 8 solver iterations of the previous release,
+with today's defaults (32 for the lift) and with worker processes.
 Rates are per second of wall time and of this process's CPU time: on a shared machine the CPU
 rate is the steadier figure (worker processes' CPU is not counted, so their row has none).
 Torch runs single-threaded (small batched ops lose more to thread hand-offs on 2 cores than they gain).
@@ -194,6 +195,14 @@ def rollout_rates(
     )
     cases = [
         ("sapien", "lift", count, "before", *before),
+        (
+            "sapien",
+            "lift",
+            count,
+            "8 iterations, the previous default",
+            {"solver_position_iterations": 8},
+            sim_hand,
+        ),
         ("sapien", "lift", count, "defaults", {}, sim_hand),
         ("sapien", "lift", count, f"{workers} workers", {"workers": workers}, sim_hand),
         ("mujoco", "lift", count, "", {}, sim_hand),
