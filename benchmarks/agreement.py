@@ -1,7 +1,7 @@
 """Do the simulators agree? The same candidates through several (simulator, protocol) tests.
 
     python benchmarks/agreement.py RUNDIR [--method M] [--objects SET] [--tests sapien:lift,...]
-                                   [--limit N] [--json]
+                                   [--limit N] [--sapien-iterations N] [--json]
 
 For every result of a run folder (`sdx synth`, `sdx bench`'s per-hand store, or `sdx import`)
 it plays each candidate's keyframes, floating hand, in each test: by default the lift in SAPIEN
