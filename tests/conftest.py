@@ -77,3 +77,35 @@ def make_distribution(tmp_path: Path, monkeypatch):
         return site
 
     return make
+
+
+HULL_ONLY_METHOD = (
+    "from sdx.specs import GeneratorSpec\n"
+    "spec = GeneratorSpec(name='hull_only', seeder='hull', refiner='none', "
+    "seeder_config={'distance': (0.01, 0.02)})\n"
+)
+"""A third-party generator that only seeds: a run of it takes seconds."""
+
+
+@pytest.fixture
+def run_folder(tmp_path, make_distribution):
+    """A `sdx synth` run of the seed-only method on three boxes (allegro, 3 candidates each);
+    returns (run folder, mesh folder)."""
+    import trimesh
+
+    from sdx.pipeline import SynthJob, run_synth
+
+    make_distribution(
+        "hull-only",
+        {"sdx.generators": {"hull_only": "hull_only_mod:spec"}},
+        {"hull_only_mod.py": HULL_ONLY_METHOD},
+    )
+    meshes = tmp_path / "meshes"
+    meshes.mkdir()
+    for i, size in enumerate((0.05, 0.06, 0.07)):
+        trimesh.creation.box(extents=(size, 0.04, 0.03)).export(meshes / f"box_{i}.stl")
+    run_synth(
+        SynthJob(hand="allegro", method="hull_only", objects=str(meshes), n=3, seed=1),
+        tmp_path / "run",
+    )
+    return tmp_path / "run", meshes

@@ -191,38 +191,19 @@ def test_a_hand_without_a_layout_is_named():
         qpos_to_hand(hand, np.zeros((1, 7 + hand.dof)))
 
 
-FAST_METHOD = (
-    "from sdx.specs import GeneratorSpec\n"
-    "spec = GeneratorSpec(name='hull_only', seeder='hull', refiner='none', "
-    "seeder_config={'distance': (0.01, 0.02)})\n"
-)
-
-
-def test_export_then_import_reproduces_every_grasp(tmp_path, make_distribution, capsys):
-    from sdx.pipeline import SynthJob, run_synth
-
-    make_distribution(
-        "hull-only",
-        {"sdx.generators": {"hull_only": "hull_only_mod:spec"}},
-        {"hull_only_mod.py": FAST_METHOD},
-    )
-    meshes = tmp_path / "meshes"
-    meshes.mkdir()
-    for i, size in enumerate((0.05, 0.07)):
-        trimesh.creation.box(extents=(size, 0.04, 0.03)).export(meshes / f"box_{i}.stl")
-    run = tmp_path / "run"
-    run_synth(SynthJob(hand="allegro", method="hull_only", objects=str(meshes), n=3, seed=1), run)
+def test_export_then_import_reproduces_every_grasp(run_folder, tmp_path, capsys):
+    run, meshes = run_folder
     out = tmp_path / "dgb"
     command = ["export", str(run), "--format", "dexgraspbench", str(out), "--select", "all"]
     assert main([*command, "--objects", str(meshes)]) == 0
-    assert "allegro: 6 grasps" in capsys.readouterr().out
+    assert "allegro: 9 grasps" in capsys.readouterr().out
     files = find_grasp_files(out / "graspdata" / "allegro" / "hull_only")
-    assert len(files) == 6
+    assert len(files) == 9
     assert (out / "objects" / "box_0" / "urdf" / "meshes" / "convex_piece_000.obj").is_file()
     assert (out / "objects" / "box_0" / "info" / "simplified.json").is_file()
     imported = {entry.id: batch for entry, _, batch in import_grasps(files, load_hand("allegro"))}
     store = RunStore(run)
-    for object_id in ("box_0", "box_1"):
+    for object_id in ("box_0", "box_1", "box_2"):
         original = store.read_result("hull_only", object_id)
         back = imported[f"{object_id}-scale1"]
         for field in (

@@ -5,37 +5,10 @@ from __future__ import annotations
 import json
 
 import numpy as np
-import pytest
 import torch
-import trimesh
 
 from sdx.cli import main
-from sdx.pipeline import SynthJob, run_synth
 from sdx.store import RunStore
-
-FAST_METHOD = (
-    "from sdx.specs import GeneratorSpec\n"
-    "spec = GeneratorSpec(name='hull_only', seeder='hull', refiner='none', "
-    "seeder_config={'distance': (0.01, 0.02)})\n"
-)
-
-
-@pytest.fixture
-def run_folder(tmp_path, make_distribution):
-    make_distribution(
-        "hull-only",
-        {"sdx.generators": {"hull_only": "hull_only_mod:spec"}},
-        {"hull_only_mod.py": FAST_METHOD},
-    )
-    meshes = tmp_path / "meshes"
-    meshes.mkdir()
-    for i, size in enumerate((0.05, 0.06, 0.07)):
-        trimesh.creation.box(extents=(size, 0.04, 0.03)).export(meshes / f"box_{i}.stl")
-    run_synth(
-        SynthJob(hand="allegro", method="hull_only", objects=str(meshes), n=3, seed=1),
-        tmp_path / "run",
-    )
-    return tmp_path / "run", meshes
 
 
 def test_export_then_import_recovers_the_grasps(run_folder, tmp_path, capsys):
