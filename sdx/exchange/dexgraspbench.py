@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from sdx.errors import UserError
+from sdx.hands.urdf import wxyz_pose
 
 KEYFRAMES = ("pregrasp_qpos", "grasp_qpos", "squeeze_qpos")
 """The hand poses a file holds, in the order the protocol plays them."""
@@ -116,16 +117,6 @@ def read_grasp_file(path: Path, joints: int) -> GraspFile:
     return GraspFile(path, str(data["obj_path"]), scale, pose, qpos)
 
 
-def _pose(xyz, wxyz) -> np.ndarray:
-    from sdx.hands.urdf import quaternion_wxyz_matrix
-
-    pose = np.zeros(np.shape(xyz)[:-1] + (4, 4))
-    pose[..., :3, :3] = quaternion_wxyz_matrix(wxyz)
-    pose[..., :3, 3] = xyz
-    pose[..., 3, 3] = 1.0
-    return pose
-
-
 def layout_of(hand):
     """The hand's declared `DexGraspBenchLayout`, or a UserError naming its hand.yaml."""
     layout = hand.config.dexgraspbench
@@ -141,7 +132,7 @@ def qpos_to_hand(hand, qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """qpos (N, 7 + J) -> the palm pose in the file's world (N, 4, 4) and sdx joints (N, dof)."""
     layout = layout_of(hand)
     qpos = np.asarray(qpos, dtype=np.float64)
-    root = _pose(qpos[:, :3], qpos[:, 3:7])
+    root = wxyz_pose(qpos[:, :3], qpos[:, 3:7])
     wrist = root @ layout.root_from_palm
     column = {name: i for i, name in enumerate(layout.joints)}
     joints = np.stack(
@@ -229,7 +220,7 @@ def _group_batch(hand, root: Path, obj_path, scale, obj_pose, grasps, method):
     sdx_from_world = np.eye(4)
     sdx_from_world[:3, 3] = -np.asarray(obj.origin_in_source, dtype=np.float64)
     sdx_from_world = sdx_from_world @ np.linalg.inv(
-        _pose(np.array(obj_pose[:3]), np.array(obj_pose[3:]))
+        wxyz_pose(np.array(obj_pose[:3]), np.array(obj_pose[3:]))
     )
     frames = {}
     for key in KEYFRAMES:

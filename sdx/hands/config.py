@@ -17,7 +17,7 @@ import numpy as np
 import yaml
 
 from sdx.errors import ConfigError
-from sdx.hands.urdf import UrdfModel, pose_matrix, quaternion_wxyz_matrix, read_urdf
+from sdx.hands.urdf import UrdfModel, pose_matrix, read_urdf, wxyz_pose
 
 FORMAT_VERSION = 1
 HUMAN_FINGERS = ("thumb", "index", "middle", "ring", "little")
@@ -437,9 +437,7 @@ def _dexgraspbench_layout(
     q = np.array([r.number(v, "dexgraspbench.root_from_palm.quat") for v in quat])
     if not np.linalg.norm(q) > 0:
         raise r.fail("dexgraspbench.root_from_palm.quat", "must not be zero.")
-    matrix = np.eye(4)
-    matrix[:3, :3] = quaternion_wxyz_matrix(q)
-    matrix[:3, 3] = r.vector(pose.get("xyz", [0, 0, 0]), "dexgraspbench.root_from_palm.xyz")
+    matrix = wxyz_pose(r.vector(pose.get("xyz", [0, 0, 0]), "dexgraspbench.root_from_palm.xyz"), q)
     order = raw["joints"]
     if not isinstance(order, list):
         raise r.fail("dexgraspbench.joints", "must be a list of joint names.")

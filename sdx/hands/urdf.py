@@ -213,6 +213,17 @@ def quaternion_wxyz_matrix(quaternion: np.ndarray) -> np.ndarray:
     ).reshape(*q.shape[:-1], 3, 3)
 
 
+def wxyz_pose(xyz, wxyz) -> np.ndarray:
+    """(..., 4, 4) homogeneous transforms from translations (..., 3) (m) and unit quaternions
+    (..., 4) in (w, x, y, z) order."""
+    xyz = np.asarray(xyz, dtype=float)
+    pose = np.zeros(xyz.shape[:-1] + (4, 4))
+    pose[..., :3, :3] = quaternion_wxyz_matrix(wxyz)
+    pose[..., :3, 3] = xyz
+    pose[..., 3, 3] = 1.0
+    return pose
+
+
 def wxyz_quaternion(rotation: np.ndarray) -> np.ndarray:
     """Rotation matrices (..., 3, 3) -> unit quaternions (..., 4) in (w, x, y, z) order, w >= 0."""
     from scipy.spatial.transform import Rotation

@@ -43,8 +43,9 @@ import torch
 import trimesh
 
 from sdx.errors import UserError
+from sdx.hands.urdf import wxyz_pose
 from sdx.human.hand import HumanHand
-from sdx.human.rotations import axis_angle_matrix, quaternion_wxyz_matrix
+from sdx.human.rotations import axis_angle_matrix
 
 MANO_PARENTS = (-1, 0, 1, 2, 0, 4, 5, 0, 7, 8, 0, 10, 11, 0, 13, 14)
 """MANO's 16-joint kinematic tree: wrist; index 1-3; middle 1-3; little 1-3; ring 1-3; thumb 1-3."""
@@ -286,10 +287,7 @@ def load_grab(
 
 # -- ContactPose ----------------------------------------------------------------------------------
 def _pose_matrix(pose: dict) -> np.ndarray:
-    matrix = np.eye(4)
-    matrix[:3, :3] = quaternion_wxyz_matrix(np.asarray(pose["rotation"], dtype=float))
-    matrix[:3, 3] = np.asarray(pose["translation"], dtype=float)
-    return matrix
+    return wxyz_pose(pose["translation"], pose["rotation"])
 
 
 def load_contactpose_grasp(directory: str | Path, hand: str = "right") -> HumanGraspRecord | None:

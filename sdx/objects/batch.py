@@ -55,6 +55,7 @@ class ObjectBatch:
         )
         """(B,) index into `objects` of each candidate."""
         self._field = None
+        self._boxes: dict[torch.dtype, tuple[torch.Tensor, torch.Tensor] | None] = {}
 
     @classmethod
     def single(cls, obj, count: int) -> ObjectBatch:
@@ -155,14 +156,18 @@ class ObjectBatch:
 
     def boxes(self, dtype: torch.dtype) -> tuple[torch.Tensor, torch.Tensor] | None:
         """Each candidate's object's axis-aligned bounding box, (low, high) each (B, 1, 3), or
-        (1, 1, 3) for one object; None when an object has no mesh (analytic test shapes)."""
-        meshes = [getattr(o, "mesh", None) for o in self.objects]
-        if any(m is None for m in meshes):
-            return None
-        bounds = torch.as_tensor(np.stack([m.bounds for m in meshes]), dtype=dtype)  # (G, 2, 3)
-        if len(self.objects) > 1:
-            bounds = bounds[self.owner]
-        return bounds[:, :1], bounds[:, 1:]
+        (1, 1, 3) for one object; None when an object has no mesh (analytic test shapes).
+        Built once per dtype: the refiners ask at every step."""
+        if dtype not in self._boxes:
+            meshes = [getattr(o, "mesh", None) for o in self.objects]
+            box = None
+            if all(m is not None for m in meshes):
+                bounds = torch.as_tensor(np.stack([m.bounds for m in meshes]), dtype=dtype)
+                if len(self.objects) > 1:
+                    bounds = bounds[self.owner]  # (G, 2, 3) -> (B, 2, 3)
+                box = bounds[:, :1], bounds[:, 1:]
+            self._boxes[dtype] = box
+        return self._boxes[dtype]
 
     def half_diagonals(self, dtype: torch.dtype) -> torch.Tensor:
         """(B, 1, 1) half the oriented bounding box diagonal of each candidate's object (m)."""
