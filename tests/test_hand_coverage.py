@@ -19,6 +19,7 @@ from sdx.generation import terms
 from sdx.hands import load_hand
 from sdx.hands.model import GAP_TOLERANCE, MIN_PLATE_SPHERE_RADIUS
 from sdx.hands.primitives import primitive_sdf_numpy, sample_edges, sample_surface
+from sdx.hands.urdf import CollisionPrimitive
 from sdx.metrics.evaluate import EvaluationConfig, evaluate_grasps
 from sdx.metrics.penetration import deepest_penetration, penetration_link
 from sdx.registry import find_plugins
@@ -232,7 +233,7 @@ def test_gap_points_are_on_the_surface_where_spheres_do_not_reach(name):
     if hand._gap_xyz.shape[0] == 0:  # then the spheres themselves must reach every edge
         centres = hand._sphere_xyz.double().numpy()
         for p in hand.config.urdf.primitives:
-            edges = sample_edges(p.kind, p.size, 0.004) @ p.origin[:3, :3].T + p.origin[:3, 3]
+            edges = sample_edges(p, 0.004) @ p.origin[:3, :3].T + p.origin[:3, 3]
             own = (hand._sphere_link == hand.links.index(p.link)).numpy()
             reach = np.linalg.norm(edges[:, None] - centres[own][None], axis=-1)
             assert (reach - hand.sphere_radii.double().numpy()[own]).min(1).max() <= GAP_TOLERANCE
@@ -253,7 +254,9 @@ def test_collision_spheres_stand_out_only_of_thin_plates(name):
     2 × MIN_PLATE_SPHERE_RADIUS, which they may overhang by the difference (a cover that
     bulges blocks fingers from touching)."""
     hand = _hand(name)
-    directions = sample_surface("sphere", (1.0,), 0.1)[0]  # about 1,300 unit directions
+    directions = sample_surface(CollisionPrimitive("", "sphere", np.eye(4), (1.0,)), 0.1)[
+        0
+    ]  # about 1,300 unit directions
     centres = hand._sphere_xyz.double().numpy()
     radii = hand.sphere_radii.double().numpy()
     for link in sorted(set(hand.primitive_links)):
@@ -264,7 +267,7 @@ def test_collision_spheres_stand_out_only_of_thin_plates(name):
         for p in mine:
             inv = np.linalg.inv(p.origin)
             local = surface @ inv[:3, :3].T + inv[:3, 3]
-            union = np.minimum(union, primitive_sdf_numpy(p.kind, p.size, local))
+            union = np.minimum(union, primitive_sdf_numpy(p, local))
         plates = [
             MIN_PLATE_SPHERE_RADIUS - min(p.size)
             for p in mine

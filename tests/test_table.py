@@ -22,6 +22,7 @@ from sdx.generation.seeds import (
 from sdx.generation.terms import table_penetration
 from sdx.hands import load_hand
 from sdx.hands.primitives import sample_surface
+from sdx.hands.urdf import CollisionPrimitive
 from sdx.objects.support import (
     SupportPlane,
     primitive_heights,
@@ -113,7 +114,8 @@ def test_plane_depth_of_every_primitive_kind_matches_dense_samples(xhand):
         poses = state.primitive_poses(group).double().numpy()  # (B, P, 4, 4)
         for p in range(len(group.link_index)):
             size = tuple(float(x) for x in group.size[p])
-            local, _ = sample_surface(group.kind, size, spacing=0.00025)
+            shape = CollisionPrimitive("", group.kind, np.eye(4), size)
+            local, _ = sample_surface(shape, spacing=0.00025)
             world = np.einsum("bij,nj->bni", poses[:, p, :3, :3], local) + poses[:, p, None, :3, 3]
             dense = plane.height(world).min(-1)  # (B,)
             assert np.abs(heights[:, column] - dense).max() < 5e-4, (group.kind, p)

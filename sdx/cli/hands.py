@@ -35,7 +35,14 @@ def add_parser(subparsers) -> None:
     new = sub.add_parser("new", help="write a ready-to-install hand plugin folder")
     new.add_argument("name", help="hand name, e.g. my_hand")
     new.add_argument(
-        "--urdf", type=Path, help="the hand's URDF (primitive collisions); default: an example hand"
+        "--urdf",
+        type=Path,
+        help="the hand's URDF (primitive or mesh collisions); default: an example hand",
+    )
+    new.add_argument(
+        "--package-root",
+        type=Path,
+        help="folder where the URDF's package:// mesh names are found (default: above the URDF)",
     )
     new.add_argument(
         "--out", type=Path, default=Path("."), help="folder to create the plugin in (default: .)"
@@ -183,7 +190,7 @@ def run_check(args) -> int:
 def run_new(args) -> int:
     from sdx.hands.scaffold import create_hand_plugin
 
-    root = create_hand_plugin(args.name, args.out, args.urdf)
+    root = create_hand_plugin(args.name, args.out, args.urdf, args.package_root)
     print(f"wrote {root}")
     print(
         f"next: edit {root}/sdx_hand_{args.name}/hand.yaml (lines marked '# check'), then\n"

@@ -19,6 +19,9 @@ SELF_COLLISION_TOLERANCE = 0.5e-3
 CONTACT_SURFACE_TOLERANCE = 1e-3
 """m: a contact candidate must lie this close to its link's collision surface."""
 RANDOM_CONFIGURATIONS = 256
+FK_TOLERANCE = 1e-6
+"""m: link origins from sdx's forward kinematics must match yourdfpy's this closely."""
+FK_CONFIGURATIONS = 8
 
 
 @dataclass(frozen=True)
@@ -73,6 +76,8 @@ def check_hand(name_or_path: str, seed: int = 0) -> HandReport:
     _check_coupling_range(hand, report, seed)
     _check_contacts(hand, report)
     _check_fk_finite(hand, report, seed)
+    _check_fk_reference(hand, report, seed)
+    _check_collision_model(hand, report)
     _check_self_collision(hand, report)
     return report
 
@@ -184,6 +189,62 @@ def _check_fk_finite(hand, report: HandReport, seed: int) -> None:
         f"{len(hand.keypoint_names)} of 21 mapped"
         + ("" if hand.keypoint_names else " (none: human-prior methods will refuse this hand)"),
     )
+
+
+def _check_fk_reference(hand, report: HandReport, seed: int) -> None:
+    """sdx's forward kinematics against yourdfpy's, an independent URDF reader."""
+    import numpy as np
+    import yourdfpy
+
+    urdf = yourdfpy.URDF.load(
+        str(hand.config.urdf_path),
+        build_scene_graph=True,
+        load_meshes=False,
+        build_collision_scene_graph=False,
+        load_collision_meshes=False,
+    )
+    g = torch.Generator().manual_seed(seed + 2)
+    z = hand.actuated_lower + torch.rand(
+        FK_CONFIGURATIONS, hand.actuated_dof, generator=g, dtype=torch.float64
+    ) * (hand.actuated_upper - hand.actuated_lower)
+    q = hand.joints_from_actuated(z)
+    state = hand.forward_kinematics(q)  # palm frame
+    worst = 0.0
+    for row in range(FK_CONFIGURATIONS):
+        urdf.update_cfg(dict(zip(hand.joint_names, q[row].tolist(), strict=True)))
+        palm = urdf.get_transform(hand.config.palm_link)
+        for index, link in enumerate(hand.links):
+            reference = np.linalg.solve(palm, urdf.get_transform(link))
+            ours = state.link_matrices[row, index].numpy()
+            worst = max(worst, float(np.abs(reference - ours).max()))
+    report.add(
+        "FK against yourdfpy",
+        worst <= FK_TOLERANCE,
+        f"largest difference of a link pose over {FK_CONFIGURATIONS} random configurations "
+        f"{worst:.1e} (limit {FK_TOLERANCE:.0e})",
+    )
+
+
+def _check_collision_model(hand, report: HandReport) -> None:
+    """How the collision spheres the optimisers use cover each mesh (an informational check)."""
+    from sdx.hands.meshes import COVER_TOLERANCE, mesh_geometry
+
+    meshes = [p for p in hand.config.urdf.primitives if p.kind == "mesh"]
+    kinds = sorted({p.kind for p in hand.config.urdf.primitives})
+    detail = (
+        f"{len(hand.config.urdf.primitives)} collision shapes ({', '.join(kinds)}), "
+        f"{len(hand.sphere_radii)} collision spheres"
+    )
+    if meshes:
+        errors = {p.link: 1000 * mesh_geometry(p.mesh).cover_error for p in meshes}
+        link = max(errors, key=errors.get)
+        detail += (
+            f"; {len(meshes)} meshes (convex hulls), sphere-cover error {max(errors.values()):.2f} mm "
+            f"(worst on {link}; target {1000 * COVER_TOLERANCE:.1f} mm)"
+        )
+        if max(errors.values()) > 2.0:
+            detail += "; beyond the cover, the exact hull keeps the optimisers seeing the link"
+    report.add("collision model", True, detail)
 
 
 def _check_self_collision(hand, report: HandReport) -> None:

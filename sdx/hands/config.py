@@ -51,6 +51,7 @@ TOP_KEYS = {
     "name",
     "side",
     "urdf",
+    "package_root",
     "palm_link",
     "approach",
     "fingers_axis",
@@ -265,7 +266,14 @@ def load_hand_config(path: str | Path) -> HandConfig:
         raise r.fail("side", f"must be 'right' or 'left', got {side!r}.")
     if not isinstance(raw["urdf"], str):
         raise r.fail("urdf", "must be a path relative to the hand.yaml.")
-    urdf = read_urdf((path.parent / raw["urdf"]).resolve())
+    package_root = raw.get("package_root")
+    if package_root is not None:
+        if not isinstance(package_root, str):
+            raise r.fail("package_root", "must be a folder path relative to the hand.yaml.")
+        package_root = (path.parent / Path(package_root).expanduser()).resolve()
+        if not package_root.is_dir():
+            raise r.fail("package_root", f"names {package_root}, which is not a folder.")
+    urdf = read_urdf((path.parent / Path(raw["urdf"]).expanduser()).resolve(), package_root)
     joints = tuple(j.name for j in urdf.joints if j.movable)
 
     palm_link = r.link(raw["palm_link"], "palm_link", urdf)

@@ -21,7 +21,9 @@ import torch
 
 from sdx.errors import ConfigError
 from sdx.hands.config import KEYPOINT_NAMES, HandConfig
+from sdx.hands.meshes import mesh_geometry
 from sdx.hands.primitives import (
+    bounding_radius,
     box_sdf,
     cylinder_sdf,
     primitive_sdf_numpy,
@@ -29,6 +31,7 @@ from sdx.hands.primitives import (
     sample_surface,
     sphere_sdf,
 )
+from sdx.objects.sdf import GridSDF
 
 CONTACT_SAMPLE_SPACING = 0.002
 """Spacing (m) of the dense samples that auto contacts are chosen from."""
@@ -75,10 +78,17 @@ class _PrimitiveGroup:
     origin: torch.Tensor
     """(P, 4, 4) primitive pose in its link frame."""
     size: torch.Tensor
-    """(P, 1|3|2) sizes as in CollisionPrimitive.size."""
+    """(P, 1|3|2) sizes as in CollisionPrimitive.size (meshes: (P, 0))."""
+    field: GridSDF | None = None
+    """Meshes: their grids stacked, grid p for primitive p."""
+    hull: torch.Tensor | None = None
+    """Meshes: (P, H, 3) convex hull vertices, padded by repeating a vertex."""
 
     def local_sdf(self, local: torch.Tensor) -> torch.Tensor:
         """local (..., P, N, 3) points in each primitive's frame -> (..., P, N)."""
+        if self.kind == "mesh":
+            index = torch.arange(len(self.link_index), device=local.device)[:, None]
+            return self.field(local, index)[0]
         size = self.size[:, None, :]
         if self.kind == "sphere":
             return sphere_sdf(local, size[..., 0])
@@ -88,6 +98,8 @@ class _PrimitiveGroup:
 
     def pair_sdf(self, local: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
         """local (N, 3) points, each in the frame of its primitive `index` (N,) of this group -> (N,)."""
+        if self.kind == "mesh":
+            return self.field(local, index)[0]
         size = self.size[index]
         if self.kind == "sphere":
             return sphere_sdf(local, size[:, 0])
@@ -183,9 +195,7 @@ class Hand:
         self.dtype = dtype or torch.float32
         self.device = torch.device(device)
         try:
-            self.chain = pk.build_chain_from_urdf(config.urdf.text).to(
-                dtype=self.dtype, device=self.device
-            )
+            self.chain = config.urdf.chain(self.dtype).to(device=self.device)
         except Exception as error:
             raise ConfigError(
                 f"URDF {config.urdf_path} could not be turned into a kinematic chain "
@@ -428,17 +438,24 @@ class Hand:
 
         self.primitive_groups: list[_PrimitiveGroup] = []
         ordered = []
-        for kind in ("sphere", "box", "cylinder"):
+        for kind in ("sphere", "box", "cylinder", "mesh"):
             group = [p for p in prims if p.kind == kind]
             if not group:
                 continue
             ordered.extend(group)
+            field = hull = None
+            if kind == "mesh":
+                field = GridSDF([mesh_geometry(p.mesh).grid for p in group])
+                count = max(len(p.mesh.vertices) for p in group)
+                hull = tensor(np.stack([np.resize(p.mesh.vertices, (count, 3)) for p in group]))
             self.primitive_groups.append(
                 _PrimitiveGroup(
                     kind,
                     torch.tensor([link_index[p.link] for p in group], device=self.device),
                     tensor(np.stack([p.origin for p in group])),
-                    tensor([list(p.size) for p in group]),
+                    tensor([list(p.size) for p in group]).reshape(len(group), -1),
+                    field,
+                    hull,
                 )
             )
         self.primitive_links = [p.link for p in ordered]
@@ -447,11 +464,8 @@ class Hand:
             [link_index[p.link] for p in ordered], dtype=torch.long, device=self.device
         )
         self._primitive_origin = tensor(np.stack([p.origin for p in ordered]))
-        self._primitive_reach = tensor(
-            [float(np.linalg.norm(p.size)) + BOUND_MARGIN for p in ordered]
-        )
-        """(P,) radius (m) of a sphere about each primitive's origin that holds it, plus slack
-        (a sphere's radius, a box's half diagonal, a cylinder's hypot(radius, half length))."""
+        self._primitive_reach = tensor([bounding_radius(p) + BOUND_MARGIN for p in ordered])
+        """(P,) radius (m) of a sphere about each primitive's origin that holds it, plus slack."""
 
         # Dense samples per link, minus those inside another primitive of the same link
         # (a capsule's cylinder caps lie inside its end spheres).
@@ -461,17 +475,12 @@ class Hand:
             mine = [p for p in prims if p.link == link]
             pts, nrm = [], []
             for i, p in enumerate(mine):
-                local_p, local_n = sample_surface(p.kind, p.size, spacing)
+                local_p, local_n = sample_surface(p, spacing)
                 world_p = local_p @ p.origin[:3, :3].T + p.origin[:3, 3]
                 keep = np.ones(len(world_p), dtype=bool)
                 for other in mine[:i] + mine[i + 1 :]:
                     inv = np.linalg.inv(other.origin)
-                    keep &= (
-                        primitive_sdf_numpy(
-                            other.kind, other.size, world_p @ inv[:3, :3].T + inv[:3, 3]
-                        )
-                        > 1e-4
-                    )
+                    keep &= primitive_sdf_numpy(other, world_p @ inv[:3, :3].T + inv[:3, 3]) > 1e-4
                 pts.append(world_p[keep])
                 nrm.append((local_n @ p.origin[:3, :3].T)[keep])
             if not pts:
@@ -531,7 +540,8 @@ class Hand:
         A sphere is itself; a cylinder at least as long as it is wide gets spheres of its radius
         along its axis, at most a radius apart, the end ones touching the caps; a shorter one (a
         disc) gets spheres of its half-length on rings over its mid-plane; a box gets spheres of
-        its smallest half-extent over its mid-plane, at most a radius apart. The cover lies inside
+        its smallest half-extent over its mid-plane, at most a radius apart; a mesh gets the
+        inscribed spheres fitted to it (`sdx.hands.meshes.fit_spheres`). The cover lies inside
         the primitive, so sphere penetrations never over-state the exact ones, except on plates
         thinner than 2 × `MIN_PLATE_SPHERE_RADIUS`: their spheres take that radius (at most the
         middle half-extent) and stand out of the two faces by the difference, since a true cover
@@ -549,7 +559,10 @@ class Hand:
         """
         links, centres, radii, bodies = [], [], [], []
         for p in primitives:
-            if p.kind == "sphere":
+            if p.kind == "mesh":
+                geometry = mesh_geometry(p.mesh)
+                local, radius = geometry.sphere_centres, geometry.sphere_radii
+            elif p.kind == "sphere":
                 local = np.zeros((1, 3))
                 radius = p.size[0]
             elif p.kind == "cylinder" and p.size[1] >= p.size[0]:
@@ -587,7 +600,7 @@ class Hand:
                 local[:, axes[0]], local[:, axes[1]] = u.ravel(), v.ravel()
             centres.append(local @ p.origin[:3, :3].T + p.origin[:3, 3])
             links += [link_index[p.link]] * len(local)
-            radii += [radius] * len(local)
+            radii += list(np.broadcast_to(radius, len(local)))
             bodies += [p.link] * len(local)
         self._sphere_link = torch.tensor(links, dtype=torch.long, device=self.device)
         self._sphere_xyz = tensor(np.concatenate(centres)) if centres else tensor(np.zeros((0, 3)))
@@ -635,8 +648,7 @@ class Hand:
                 continue
             local = np.concatenate(
                 [
-                    sample_edges(p.kind, p.size, GAP_POINT_SPACING) @ p.origin[:3, :3].T
-                    + p.origin[:3, 3]
+                    sample_edges(p, GAP_POINT_SPACING) @ p.origin[:3, :3].T + p.origin[:3, 3]
                     for p in mine
                 ]
             )
@@ -644,7 +656,7 @@ class Hand:
             for p in mine:
                 inv = np.linalg.inv(p.origin)
                 union = np.minimum(
-                    union, primitive_sdf_numpy(p.kind, p.size, local @ inv[:3, :3].T + inv[:3, 3])
+                    union, primitive_sdf_numpy(p, local @ inv[:3, :3].T + inv[:3, 3])
                 )
             own = np.nonzero(sphere_link == link_index[link])[0]
             to_centre = np.linalg.norm(local[:, None] - centres[own][None], axis=-1)
@@ -667,7 +679,7 @@ class Hand:
 
     def _zero_link_poses(self) -> dict[str, np.ndarray]:
         """Link poses relative to the palm at q = 0, float64 numpy (for set-up only)."""
-        chain = pk.build_chain_from_urdf(self.config.urdf.text).to(dtype=torch.float64)
+        chain = self.config.urdf.chain()
         frames = chain.forward_kinematics(torch.zeros(1, self.dof, dtype=torch.float64))
         palm_inv = np.linalg.inv(frames[self.config.palm_link].get_matrix()[0].numpy())
         return {

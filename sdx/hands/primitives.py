@@ -1,7 +1,9 @@
-"""Analytic signed distances to, and surface samples on, collision primitives.
+"""Signed distances to, and surface samples on, collision primitives.
 
 All distances are in metres, negative inside. Points are given in the primitive's own frame
-(box centred at the origin; cylinder axis along z, centred at the origin).
+(box centred at the origin; cylinder axis along z, centred at the origin; a mesh in the frame
+of its collision element). Spheres, boxes and cylinders are analytic; a mesh is answered by
+its grid (`sdx.hands.meshes`). The numpy helpers take a `CollisionPrimitive`.
 """
 
 from __future__ import annotations
@@ -10,6 +12,8 @@ import math
 
 import numpy as np
 import torch
+
+from sdx.hands.meshes import mesh_distance, mesh_surface
 
 _EPS = 1e-18
 
@@ -49,8 +53,12 @@ def cylinder_sdf(
     return _from_face_distances(d)
 
 
-def primitive_sdf_numpy(kind: str, size: tuple[float, ...], points: np.ndarray) -> np.ndarray:
-    """The same distances for numpy points (N, 3) in the primitive frame, for one primitive."""
+def primitive_sdf_numpy(primitive, points: np.ndarray) -> np.ndarray:
+    """The same distances for numpy points (N, 3) in the frame of `primitive` (a
+    `CollisionPrimitive`)."""
+    kind, size = primitive.kind, primitive.size
+    if kind == "mesh":
+        return mesh_distance(primitive.mesh, points)
     p = torch.as_tensor(points, dtype=torch.float64)
     if kind == "sphere":
         d = sphere_sdf(p, torch.tensor(size[0], dtype=torch.float64))
@@ -82,13 +90,22 @@ def _grid(a: float, b: float, spacing: float) -> tuple[np.ndarray, np.ndarray]:
     return uu.ravel(), vv.ravel()
 
 
-def sample_surface(
-    kind: str, size: tuple[float, ...], spacing: float
-) -> tuple[np.ndarray, np.ndarray]:
+def bounding_radius(primitive) -> float:
+    """Radius (m) of a sphere about the primitive's origin that holds it: a sphere's radius, a
+    box's half diagonal, a cylinder's hypot(radius, half length), a mesh's farthest vertex."""
+    if primitive.kind == "mesh":
+        return primitive.mesh.bounding_radius
+    return float(np.linalg.norm(primitive.size))
+
+
+def sample_surface(primitive, spacing: float) -> tuple[np.ndarray, np.ndarray]:
     """Deterministic, roughly even surface samples with outward normals, in the primitive frame.
 
     Returns points (N, 3) and unit normals (N, 3); `spacing` is the target sample distance in m.
     """
+    kind, size = primitive.kind, primitive.size
+    if kind == "mesh":
+        return mesh_surface(primitive.mesh, spacing)
     if kind == "sphere":
         radius = size[0]
         n = max(8, math.ceil(4 * math.pi * radius**2 / spacing**2))
@@ -134,13 +151,17 @@ def _ticks(half: float, spacing: float) -> np.ndarray:
     return np.linspace(-half, half, max(2, math.ceil(2 * half / spacing) + 1))
 
 
-def sample_edges(kind: str, size: tuple[float, ...], spacing: float) -> np.ndarray:
+def sample_edges(primitive, spacing: float) -> np.ndarray:
     """Points at most `spacing` apart along a primitive's edges, in its frame: (N, 3).
 
     A box's 12 edges, its 8 corners included; a cylinder's two rims; a sphere has none. These
     are the parts of a primitive that poke into an object first, and the ones an inner sphere
-    cover reaches last.
+    cover reaches last. A mesh gives its vertices and surface samples: a cover fitted to it can
+    fall short anywhere.
     """
+    kind, size = primitive.kind, primitive.size
+    if kind == "mesh":
+        return np.concatenate([primitive.mesh.vertices, mesh_surface(primitive.mesh, spacing)[0]])
     if kind == "sphere":
         return np.zeros((0, 3))
     if kind == "box":

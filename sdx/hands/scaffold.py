@@ -18,6 +18,7 @@ import torch
 
 from sdx.errors import UserError
 from sdx.hands.config import HUMAN_FINGERS
+from sdx.hands.meshes import resolve_mesh_path
 from sdx.hands.urdf import read_urdf
 
 EXAMPLE_URDF = """<?xml version="1.0"?>
@@ -68,7 +69,7 @@ dependencies = ["sdx"]
 packages = ["{package}"]
 
 [tool.setuptools.package-data]
-{package} = ["*.yaml", "*.urdf"]
+{package} = ["*.yaml", "*.urdf", "meshes/**/*"]
 """
 
 INIT = '''"""{name} hand for sdx."""
@@ -138,19 +139,17 @@ def _fingers_from_tree(urdf) -> list[list[str]]:
 
 def draft_hand_yaml(name: str, urdf_file: str, urdf) -> tuple[str, int]:
     """The text of a drafted hand.yaml for `urdf`, and its number of movable joints."""
-    import pytorch_kinematics as pk
-
     chains = _fingers_from_tree(urdf)
     if not chains:
         raise UserError(
-            f"{urdf.path}: no links with collision primitives hang below the root "
+            f"{urdf.path}: no links with collision geometry hang below the root "
             f"{urdf.root!r}; add collisions to the finger links."
         )
     if len(chains) > len(HUMAN_FINGERS):
         raise UserError(
             f"{urdf.path}: found {len(chains)} fingers; sdx maps at most five onto human fingers."
         )
-    chain = pk.build_chain_from_urdf(urdf.text).to(dtype=torch.float64)
+    chain = urdf.chain()
     names = chain.get_joint_parameter_names()
     limits = {j.name: (j.lower, j.upper) for j in urdf.joints}
     lo = np.array([limits[n][0] for n in names])
@@ -214,8 +213,50 @@ friction: 0.8
     return text, len(names)
 
 
-def create_hand_plugin(name: str, out_dir: Path, urdf_path: Path | None = None) -> Path:
-    """Write the plugin folder `out_dir/<name>/` and return it. Refuses to overwrite anything."""
+def _copy_urdf(urdf_path: Path, package: Path, package_root: Path | None) -> int:
+    """Copy the URDF into `package` with every mesh it names, under `package/meshes/`, the
+    filenames in the copy rewritten to match; returns the number of mesh files copied.
+
+    A mesh inside the URDF's folder keeps its path below it; any other (`package://`, absolute,
+    outside) goes to `meshes/<file name>`, numbered where two names clash.
+    """
+    text = urdf_path.read_text()
+    names = dict.fromkeys(re.findall(r"<mesh\b[^>]*\bfilename\s*=\s*[\"']([^\"']+)[\"']", text))
+    taken: set[Path] = set()
+    for filename in names:
+        source = resolve_mesh_path(urdf_path, filename, package_root)
+        if source is None:  # read_urdf has refused missing meshes already
+            continue
+        try:
+            relative = source.relative_to(urdf_path.parent.resolve())
+            target = relative if relative.parts[0] == "meshes" else Path("meshes") / relative
+        except ValueError:
+            target = Path("meshes") / source.name
+        stem, number = target, 1
+        while target in taken:
+            number += 1
+            target = stem.with_name(f"{stem.stem}_{number}{stem.suffix}")
+        taken.add(target)
+        (package / target).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(source, package / target)
+        if target.as_posix() != filename:
+            text = re.sub(
+                r"(filename\s*=\s*[\"'])" + re.escape(filename) + r"([\"'])",
+                lambda m, t=target.as_posix(): m.group(1) + t + m.group(2),
+                text,
+            )
+    (package / urdf_path.name).write_text(text)
+    return len(taken)
+
+
+def create_hand_plugin(
+    name: str, out_dir: Path, urdf_path: Path | None = None, package_root: Path | None = None
+) -> Path:
+    """Write the plugin folder `out_dir/<name>/` and return it. Refuses to overwrite anything.
+
+    From a URDF, the plugin holds a copy of it and of every mesh it names (`package://` names
+    resolved against `package_root` and the folders above the URDF).
+    """
     if not re.fullmatch(r"[a-z][a-z0-9_]*", name):
         raise UserError(
             f"hand name {name!r} must start with a letter and use lowercase letters, digits "
@@ -227,9 +268,11 @@ def create_hand_plugin(name: str, out_dir: Path, urdf_path: Path | None = None) 
     package = f"sdx_hand_{name}"
     if urdf_path is not None:
         urdf_path = urdf_path.expanduser().resolve()
-        urdf = read_urdf(urdf_path)  # validates before anything is written
+        urdf = read_urdf(urdf_path, package_root)  # validates before anything is written
         urdf_file = urdf_path.name
         source = f"copied from {urdf_path}"
+        if any(p.kind == "mesh" for p in urdf.primitives):
+            source += ", with its meshes under meshes/"
     else:
         urdf_file = f"{name}.urdf"
         source = "the two-finger example hand written by sdx"
@@ -242,7 +285,7 @@ def create_hand_plugin(name: str, out_dir: Path, urdf_path: Path | None = None) 
         pkg.mkdir(parents=True)
         (staging / "tests").mkdir()
         if urdf is not None:
-            shutil.copyfile(urdf_path, pkg / urdf_file)
+            _copy_urdf(urdf_path, pkg, package_root)
         else:
             fingers = "".join(
                 EXAMPLE_FINGER.format(f=f, x=x)

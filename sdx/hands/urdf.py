@@ -1,6 +1,8 @@
-"""Read the parts of a hand URDF that sdx needs: joints with limits and primitive collisions.
+"""Read the parts of a hand URDF that sdx needs: joints with limits and collision geometry.
 
-Parsing goes through yourdfpy; every failure becomes a `ConfigError` naming the file.
+Collisions are primitives (box, sphere, cylinder) or meshes (`sdx.hands.meshes`: each mesh's
+convex hull). Parsing goes through yourdfpy; every failure becomes a `ConfigError` naming the
+file.
 """
 
 from __future__ import annotations
@@ -13,8 +15,9 @@ from xml.etree import ElementTree
 import numpy as np
 
 from sdx.errors import ConfigError
+from sdx.hands.meshes import LinkMesh, load_link_mesh, resolve_mesh_path
 
-PRIMITIVE_KINDS = ("sphere", "box", "cylinder")
+PRIMITIVE_KINDS = ("sphere", "box", "cylinder", "mesh")
 
 
 @dataclass(frozen=True)
@@ -42,18 +45,32 @@ class CollisionPrimitive:
     origin: np.ndarray
     """(4, 4) pose of the primitive in its link frame."""
     size: tuple[float, ...]
-    """sphere: (radius,); box: (half_x, half_y, half_z); cylinder: (radius, half_length), axis z. m."""
+    """sphere: (radius,); box: (half_x, half_y, half_z); cylinder: (radius, half_length), axis z;
+    mesh: (). m."""
+    mesh: LinkMesh | None = None
+    """The mesh of a "mesh" primitive, in the primitive's frame."""
 
 
 @dataclass(frozen=True)
 class UrdfModel:
     path: Path
     text: str
-    """The URDF file's text, as handed to pytorch_kinematics."""
+    """The URDF file's text."""
     root: str
     links: tuple[str, ...]
     joints: tuple[UrdfJoint, ...]
     primitives: tuple[CollisionPrimitive, ...]
+    package_root: Path | None = None
+    """Where `package://` mesh names were looked for first."""
+
+    def chain(self, dtype=None):
+        """The pytorch_kinematics chain (float64 unless `dtype` is given)."""
+        import pytorch_kinematics as pk
+        import torch
+
+        # Bytes: lxml refuses a str that carries an encoding declaration.
+        chain = pk.build_chain_from_urdf(self.text.encode())
+        return chain.to(dtype=dtype or torch.float64)
 
     def joint(self, name: str) -> UrdfJoint:
         return next(j for j in self.joints if j.name == name)
@@ -70,33 +87,41 @@ def _size(path: Path, link: str, geometry) -> tuple[str, tuple[float, ...]]:
     if geometry.cylinder is not None:
         return "cylinder", (float(geometry.cylinder.radius), float(geometry.cylinder.length) / 2)
     if geometry.mesh is not None:
-        raise ConfigError(
-            f"{path}: link {link!r} has a mesh collision ({geometry.mesh.filename}); sdx needs "
-            "primitive collisions (box, sphere, cylinder) — replace it with primitives sized to the link."
-        )
+        return "mesh", ()
     raise ConfigError(
-        f"{path}: link {link!r} has a collision with no geometry; give it a box, sphere or cylinder."
+        f"{path}: link {link!r} has a collision with no geometry; give it a box, sphere, cylinder "
+        "or mesh."
     )
 
 
-def _check_mesh_files(path: Path, robot) -> None:
+def mesh_scale(path: Path, link: str, mesh) -> tuple[float, float, float]:
+    """The (x, y, z) scale of a yourdfpy <mesh> (1 when it has none)."""
+    scale = np.broadcast_to(np.asarray(1.0 if mesh.scale is None else mesh.scale, float), (3,))
+    if not (np.isfinite(scale).all() and (scale > 0).all()):
+        raise ConfigError(
+            f"{path}: link {link!r} has mesh {mesh.filename!r} with scale {list(scale)}; "
+            "scales must be positive numbers."
+        )
+    return tuple(float(v) for v in scale)
+
+
+def _check_visual_meshes(path: Path, robot, package_root: Path | None) -> None:
     for link in robot.links:
-        for element in list(link.visuals) + list(link.collisions):
+        for element in link.visuals:
             mesh = element.geometry.mesh if element.geometry is not None else None
-            if mesh is None:
-                continue
-            name = mesh.filename.removeprefix("file://")
-            if name.startswith("package://"):
-                name = name.split("/", 3)[-1]
-            if not (path.parent / name).is_file() and not Path(name).is_file():
+            if mesh is not None and resolve_mesh_path(path, mesh.filename, package_root) is None:
                 raise ConfigError(
-                    f"{path}: link {link.name!r} refers to mesh {mesh.filename!r}, which does not exist; "
-                    "fix the path (relative to the URDF) or remove the element."
+                    f"{path}: link {link.name!r} refers to visual mesh {mesh.filename!r}, which "
+                    "does not exist; fix the path (relative to the URDF) or remove the element."
                 )
 
 
-def read_urdf(path: Path) -> UrdfModel:
-    """Parse `path` into an `UrdfModel`, or raise a ConfigError naming the file and the problem."""
+def read_urdf(path: Path, package_root: Path | None = None) -> UrdfModel:
+    """Parse `path` into an `UrdfModel`, or raise a ConfigError naming the file and the problem.
+
+    `package_root` is where `package://` mesh names are looked for first (see
+    `sdx.hands.meshes.resolve_mesh_path`).
+    """
     import yourdfpy
 
     if not path.is_file():
@@ -122,7 +147,7 @@ def read_urdf(path: Path) -> UrdfModel:
     robot = urdf.robot
     if not robot.links:
         raise ConfigError(f"URDF {path} has no links; a hand needs at least a palm link.")
-    _check_mesh_files(path, robot)
+    _check_visual_meshes(path, robot, package_root)
 
     joints = []
     for j in robot.joints:
@@ -165,8 +190,13 @@ def read_urdf(path: Path) -> UrdfModel:
                     f"{path}: link {link.name!r} has a {kind} collision with size {size}; "
                     "sizes must be positive numbers."
                 )
+            mesh = None
+            if kind == "mesh":
+                element = collision.geometry.mesh
+                scale = mesh_scale(path, link.name, element)
+                mesh = load_link_mesh(path, link.name, element.filename, scale, package_root)
             origin = np.eye(4) if collision.origin is None else np.asarray(collision.origin, float)
-            primitives.append(CollisionPrimitive(link.name, kind, origin, size))
+            primitives.append(CollisionPrimitive(link.name, kind, origin, size, mesh))
 
     return UrdfModel(
         path=path,
@@ -175,6 +205,7 @@ def read_urdf(path: Path) -> UrdfModel:
         links=tuple(link.name for link in robot.links),
         joints=tuple(joints),
         primitives=tuple(primitives),
+        package_root=package_root,
     )
 
 

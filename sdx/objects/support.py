@@ -226,7 +226,8 @@ def primitive_heights(hand, state, plane: SupportPlane) -> torch.Tensor:
 
     Exact and analytic through each primitive's support function along -n: a sphere's lowest
     point is r below its centre, a box's Σ_i h_i |n·a_i| (a_i its axes, h_i half extents), a
-    cylinder's L |n·a| + r ‖n - (n·a) a‖ (a its axis, L half length). Negative below the table;
+    cylinder's L |n·a| + r ‖n - (n·a) a‖ (a its axis, L half length), a mesh's lowest hull
+    vertex. Negative below the table;
     differentiable (the absolute values have a subgradient at 0). Columns follow
     `hand.primitive_groups` concatenated, the order of `hand.primitive_links`.
 
@@ -248,7 +249,9 @@ def primitive_heights(hand, state, plane: SupportPlane) -> torch.Tensor:
             ..., 0
         ]  # n, primitive frame
         size = group.size.to(dtype)
-        if group.kind == "sphere":
+        if group.kind == "mesh":  # the lowest hull vertex
+            reach = -(group.hull.to(dtype) @ local[..., None])[..., 0].min(-1).values
+        elif group.kind == "sphere":
             reach = size[:, 0].expand_as(centre)
         elif group.kind == "box":
             reach = (local.abs() * size).sum(-1)

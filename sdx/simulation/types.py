@@ -30,7 +30,7 @@ class SimHand:
     name: str
     """Hand name (as `--hand`)."""
     urdf_path: Path
-    """URDF with primitive collision geometry."""
+    """URDF of the hand (primitive and mesh collisions)."""
     palm_link: str
     """Link whose pose is the wrist pose of a grasp."""
     joint_names: tuple[str, ...]
@@ -52,6 +52,8 @@ class SimHand:
     excluded_link_pairs: tuple[tuple[str, str], ...] = ()
     """Pairs of the hand's links that must not collide with each other (`sdx.simulation.collision`):
     the same rigid body, or links joined through links without geometry. Simulators filter them."""
+    package_root: Path | None = None
+    """Where the URDF's `package://` mesh names are looked for first (hand.yaml `package_root`)."""
 
     @property
     def dof(self) -> int:
@@ -77,6 +79,7 @@ class SimHand:
             excluded_link_pairs=excluded_link_pairs(hand)
             if hasattr(hand, "_allowed_link_pairs")
             else (),
+            package_root=getattr(config.urdf, "package_root", None),
         )
 
 

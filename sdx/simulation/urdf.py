@@ -14,6 +14,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from sdx.errors import ConfigError
+from sdx.hands.meshes import resolve_mesh_path
 from sdx.simulation.types import SimHand
 
 VIRTUAL_JOINTS = (
@@ -57,11 +58,13 @@ def hand_tree(hand: SimHand) -> ElementTree.Element:
             link.remove(visual)
         for mesh in link.iter("mesh"):
             filename = mesh.get("filename", "")
-            if filename.startswith("package://"):
+            path = resolve_mesh_path(hand.urdf_path, filename, hand.package_root)
+            if path is None:
                 raise ConfigError(
-                    f"{hand.urdf_path}: mesh {filename!r} uses package://; use a path relative to the URDF"
+                    f"{hand.urdf_path}: link {link.get('name')!r} refers to mesh {filename!r}, "
+                    "which does not exist; fix the path (relative to the URDF)."
                 )
-            mesh.set("filename", str((hand.urdf_path.parent / filename).resolve()))
+            mesh.set("filename", str(path))
     return root
 
 
