@@ -16,7 +16,6 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-import pytorch_kinematics as pk
 import torch
 
 from sdx.errors import ConfigError

@@ -239,12 +239,10 @@ def _copy_urdf(urdf_path: Path, package: Path, package_root: Path | None) -> int
         taken.add(target)
         (package / target).parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(source, package / target)
-        if target.as_posix() != filename:
-            text = re.sub(
-                r"(filename\s*=\s*[\"'])" + re.escape(filename) + r"([\"'])",
-                lambda m, t=target.as_posix(): m.group(1) + t + m.group(2),
-                text,
-            )
+        new_name = target.as_posix()
+        if new_name != filename:
+            pattern = r"(filename\s*=\s*[\"'])" + re.escape(filename) + r"([\"'])"
+            text = re.sub(pattern, lambda m: m.group(1) + new_name + m.group(2), text)  # noqa: B023
     (package / urdf_path.name).write_text(text)
     return len(taken)
 
