@@ -24,8 +24,10 @@ __all__ = [*_EXPORTS, "load_hand", "resolve_hand", "is_hand_path"]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 
-def is_hand_path(name_or_path: str) -> bool:
+def is_hand_path(name_or_path: str | Path) -> bool:
     """Whether `--hand` names a file rather than an installed plugin."""
+    if isinstance(name_or_path, Path):
+        return True
     return (
         name_or_path.endswith((".yaml", ".yml"))
         or "/" in name_or_path
@@ -33,7 +35,7 @@ def is_hand_path(name_or_path: str) -> bool:
     )
 
 
-def resolve_hand(name_or_path: str) -> tuple[HandConfig, dict[str, str]]:
+def resolve_hand(name_or_path: str | Path) -> tuple[HandConfig, dict[str, str]]:
     """The HandConfig for a plugin name or a hand.yaml path, and its provenance record."""
     from sdx.hands.config import load_hand_config
 
@@ -59,7 +61,7 @@ def resolve_hand(name_or_path: str) -> tuple[HandConfig, dict[str, str]]:
     return config, record.provenance
 
 
-def load_hand(name_or_path: str, dtype=None, device="cpu", **options) -> Hand:
+def load_hand(name_or_path: str | Path, dtype=None, device="cpu", **options) -> Hand:
     """Build a `Hand` from an installed plugin's name or from a hand.yaml path."""
     from sdx.hands.model import Hand
 

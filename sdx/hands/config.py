@@ -292,6 +292,20 @@ def load_hand_config(path: str | Path) -> HandConfig:
         if not ratio:
             raise r.fail(f"{key}.ratio", "must name at least one actuated joint.")
         coupling[joint] = Coupling(ratio, r.number(rule.get("offset", 0.0), f"{key}.offset"))
+    # A URDF <mimic> is a coupling the hand.yaml need not repeat (its own entry wins); a joint
+    # that mimics a mimic joint follows that joint's source.
+    mimic = {j.name: j.mimic for j in urdf.joints if j.mimic is not None}
+    for joint, (source, multiplier, offset) in mimic.items():
+        if joint in coupling:
+            continue
+        while source in mimic and source not in coupling:
+            inner, inner_multiplier, inner_offset = mimic[source]
+            source, multiplier, offset = (
+                inner,
+                multiplier * inner_multiplier,
+                multiplier * inner_offset + offset,
+            )
+        coupling[joint] = Coupling({source: multiplier}, offset)
     for joint, rule in coupling.items():
         for source in rule.ratio:
             if source in coupling:

@@ -39,7 +39,7 @@ MESH_SDF = SDFGridConfig(accuracy_band=0.01, padding=0.01)
 """Grid of a link mesh: an object's (4 mm nodes, refined to 1 mm where the corner models
 disagree by 0.8 mm) with a narrower band and margin; within 0.2 mm of Warp's exact distance
 near the surface on the hulls tried (a 1,400-face fingertip, an 84 x 55 x 113 mm palm)."""
-COVER_TOLERANCE = 0.0015
+COVER_TOLERANCE = 0.002
 """A surface sample within this distance (m) of some sphere counts as covered."""
 COVER_MAX_SPHERES = 40
 """Most spheres fitted to one mesh (self-collision costs the square of the hand's count)."""
@@ -184,12 +184,55 @@ class MeshGeometry:
     """Largest distance (m) from a surface sample to the union of the spheres."""
 
 
-def mesh_surface(mesh: LinkMesh, spacing: float) -> tuple[np.ndarray, np.ndarray]:
-    """Even surface samples about `spacing` apart, with outward normals: (N, 3), (N, 3)."""
+SHARP_EDGE_ANGLE = np.radians(30.0)
+"""Edges between faces that meet at more than this angle are sharp (a box's, not a tessellated
+curve's)."""
+
+
+def sharp_edges(mesh: LinkMesh) -> np.ndarray:
+    """(E, 2, 3) end points of the mesh's sharp edges."""
+    shape = mesh.trimesh
+    sharp = shape.face_adjacency_angles > SHARP_EDGE_ANGLE
+    return shape.vertices[shape.face_adjacency_edges[sharp]]
+
+
+def _distance_to_segments(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """(N,) distance from each point (N, 3) to the nearest segment (E, 2, 3); inf with none."""
+    out = np.full(len(points), np.inf)
+    if len(segments) == 0:
+        return out
+    start, direction = segments[:, 0], segments[:, 1] - segments[:, 0]
+    length2 = np.maximum((direction * direction).sum(-1), 1e-24)
+    for lo in range(0, len(points), 2048):
+        rel = points[lo : lo + 2048, None] - start[None]  # (n, E, 3)
+        t = np.clip((rel * direction).sum(-1) / length2, 0.0, 1.0)
+        gap = rel - t[..., None] * direction
+        out[lo : lo + 2048] = np.sqrt((gap * gap).sum(-1).min(1))
+    return out
+
+
+def mesh_surface(
+    mesh: LinkMesh, spacing: float, clearance: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Even surface samples about `spacing` apart, with outward normals: (N, 3), (N, 3); with
+    `clearance` (m), none closer than that to a sharp edge (where the normal is undefined)."""
     from sdx.objects.sampling import sample_surface_even
 
     count = int(np.clip(np.ceil(mesh.trimesh.area / spacing**2), 8, 20000))
-    return sample_surface_even(mesh.trimesh, count, seed=0)
+    points, normals = sample_surface_even(mesh.trimesh, count, seed=0)
+    if clearance > 0:
+        keep = _distance_to_segments(points, sharp_edges(mesh)) >= clearance
+        points, normals = points[keep], normals[keep]
+    return points, normals
+
+
+def mesh_edge_points(mesh: LinkMesh, spacing: float) -> np.ndarray:
+    """(N, 3) points at most `spacing` apart along the sharp edges, and the vertices."""
+    parts = [mesh.vertices]
+    for a, b in sharp_edges(mesh):
+        count = max(2, int(np.ceil(np.linalg.norm(b - a) / spacing)) + 1)
+        parts.append(a + np.linspace(0.0, 1.0, count)[:, None] * (b - a))
+    return np.unique(np.round(np.concatenate(parts), 12), axis=0)
 
 
 def fit_spheres(

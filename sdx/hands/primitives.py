@@ -13,7 +13,7 @@ import math
 import numpy as np
 import torch
 
-from sdx.hands.meshes import mesh_distance, mesh_surface
+from sdx.hands.meshes import mesh_distance, mesh_edge_points, mesh_surface
 
 _EPS = 1e-18
 
@@ -104,8 +104,8 @@ def sample_surface(primitive, spacing: float) -> tuple[np.ndarray, np.ndarray]:
     Returns points (N, 3) and unit normals (N, 3); `spacing` is the target sample distance in m.
     """
     kind, size = primitive.kind, primitive.size
-    if kind == "mesh":
-        return mesh_surface(primitive.mesh, spacing)
+    if kind == "mesh":  # half a spacing clear of sharp edges, as the boxes' cell-centred grids
+        return mesh_surface(primitive.mesh, spacing, clearance=spacing / 2)
     if kind == "sphere":
         radius = size[0]
         n = max(8, math.ceil(4 * math.pi * radius**2 / spacing**2))
@@ -156,12 +156,13 @@ def sample_edges(primitive, spacing: float) -> np.ndarray:
 
     A box's 12 edges, its 8 corners included; a cylinder's two rims; a sphere has none. These
     are the parts of a primitive that poke into an object first, and the ones an inner sphere
-    cover reaches last. A mesh gives its vertices and surface samples: a cover fitted to it can
-    fall short anywhere.
+    cover reaches last. A mesh gives its sharp edges, vertices and surface samples: a cover
+    fitted to it can fall short anywhere.
     """
     kind, size = primitive.kind, primitive.size
     if kind == "mesh":
-        return np.concatenate([primitive.mesh.vertices, mesh_surface(primitive.mesh, spacing)[0]])
+        edges = mesh_edge_points(primitive.mesh, spacing)
+        return np.concatenate([edges, mesh_surface(primitive.mesh, spacing)[0]])
     if kind == "sphere":
         return np.zeros((0, 3))
     if kind == "box":

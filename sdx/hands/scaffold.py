@@ -111,7 +111,7 @@ def test_conforms_to_sdx():
 
 def test_joint_counts():
     hand = load_hand(HAND_YAML)
-    assert (hand.dof, hand.actuated_dof) == ({dof}, {dof})
+    assert (hand.dof, hand.actuated_dof) == ({dof}, {actuated})
 '''
 
 
@@ -137,8 +137,9 @@ def _fingers_from_tree(urdf) -> list[list[str]]:
     return chains
 
 
-def draft_hand_yaml(name: str, urdf_file: str, urdf) -> tuple[str, int]:
-    """The text of a drafted hand.yaml for `urdf`, and its number of movable joints."""
+def draft_hand_yaml(name: str, urdf_file: str, urdf) -> tuple[str, int, int]:
+    """The text of a drafted hand.yaml for `urdf`, its number of movable joints and of actuated
+    joints (those without a URDF <mimic>, which sdx reads as couplings)."""
     chains = _fingers_from_tree(urdf)
     if not chains:
         raise UserError(
@@ -182,7 +183,10 @@ def draft_hand_yaml(name: str, urdf_file: str, urdf) -> tuple[str, int]:
     finger_lines = "\n".join(
         f"  {HUMAN_FINGERS[i]}: [{', '.join(c)}]" for i, c in enumerate(chains)
     )
-    closed = ", ".join(f"{n}: {v:.3f}" for n, v in zip(names, closing, strict=True))
+    mimics = {j.name for j in urdf.joints if j.mimic is not None}
+    closed = ", ".join(
+        f"{n}: {v:.3f}" for n, v in zip(names, closing, strict=True) if n not in mimics
+    )
     geometry_links = [p.link for p in urdf.primitives]
     contact_links = list(dict.fromkeys(geometry_links))
     text = f"""# {name}: drafted by `sdx hands new` from {urdf_file}. Confirm every line marked `# check`.
@@ -210,7 +214,7 @@ contacts:
 # keypoints: map the 21 human keypoints you can onto (link, xyz) to use human-prior methods.
 friction: 0.8
 """
-    return text, len(names)
+    return text, len(names), len(names) - len(mimics)
 
 
 def _copy_urdf(urdf_path: Path, package: Path, package_root: Path | None) -> int:
@@ -291,7 +295,7 @@ def create_hand_plugin(
             )
             (pkg / urdf_file).write_text(EXAMPLE_URDF.format(name=name, fingers=fingers))
         urdf = read_urdf(pkg / urdf_file)
-        hand_yaml, dof = draft_hand_yaml(name, urdf_file, urdf)
+        hand_yaml, dof, actuated = draft_hand_yaml(name, urdf_file, urdf)
         (pkg / "hand.yaml").write_text(hand_yaml)
         (pkg / "__init__.py").write_text(INIT.format(name=name, description=f"{name} hand"))
         (staging / "pyproject.toml").write_text(
@@ -301,7 +305,7 @@ def create_hand_plugin(
             README.format(name=name, package=package, urdf=urdf_file, source=source)
         )
         (staging / "tests" / f"test_{name}.py").write_text(
-            TEST.format(name=name, package=package, dof=dof)
+            TEST.format(name=name, package=package, dof=dof, actuated=actuated)
         )
         staging.rename(root)
     finally:

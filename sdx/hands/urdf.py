@@ -7,6 +7,8 @@ file.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +33,8 @@ class UrdfJoint:
     """Lower limit, rad or m (−π for a continuous joint)."""
     upper: float
     """Upper limit, rad or m (π for a continuous joint)."""
+    mimic: tuple[str, float, float] | None = None
+    """A URDF <mimic>: (joint it follows, multiplier, offset), q = multiplier · q_joint + offset."""
 
     @property
     def movable(self) -> bool:
@@ -68,8 +72,10 @@ class UrdfModel:
         import pytorch_kinematics as pk
         import torch
 
-        # Bytes: lxml refuses a str that carries an encoding declaration.
-        chain = pk.build_chain_from_urdf(self.text.encode())
+        # Bytes: lxml refuses a str that carries an encoding declaration. Its URDF reader
+        # prints every attribute it does not know (a <visual name>); yourdfpy has read the file.
+        with contextlib.redirect_stderr(io.StringIO()):
+            chain = pk.build_chain_from_urdf(self.text.encode())
         return chain.to(dtype=dtype or torch.float64)
 
     def joint(self, name: str) -> UrdfJoint:
@@ -174,8 +180,20 @@ def read_urdf(path: Path, package_root: Path | None = None) -> UrdfModel:
                 f"{path}: joint {j.name!r} has lower limit {lower} above upper limit "
                 f"{upper}; swap them."
             )
-        joints.append(UrdfJoint(j.name, j.type, j.parent, j.child, lower, upper))
+        mimic = None
+        if j.mimic is not None and j.type != "fixed":
+            multiplier = 1.0 if j.mimic.multiplier is None else float(j.mimic.multiplier)
+            offset = 0.0 if j.mimic.offset is None else float(j.mimic.offset)
+            mimic = (j.mimic.joint, multiplier, offset)
+        joints.append(UrdfJoint(j.name, j.type, j.parent, j.child, lower, upper, mimic))
 
+    movable = {j.name for j in joints if j.movable}
+    for j in joints:
+        if j.mimic is not None and j.mimic[0] not in movable:
+            raise ConfigError(
+                f"{path}: joint {j.name!r} mimics {j.mimic[0]!r}, which is not a movable joint "
+                "of the URDF; name a revolute or prismatic joint."
+            )
     children = {j.child for j in joints}
     roots = [link.name for link in robot.links if link.name not in children]
     if len(roots) != 1:
