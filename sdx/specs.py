@@ -40,6 +40,9 @@ class HandSpec:
     """Path of the hand.yaml file."""
     description: str = ""
     """One line shown by `sdx hands list`. (`sdx.hands.load_hand(name)` builds the hand.)"""
+    overrides: dict[str, Any] = field(default_factory=dict)
+    """hand.yaml top-level keys replaced before it is validated: a variant of a hand (its own
+    `name`, another `urdf`) without a second copy of the file."""
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,7 @@ import torch
 
 from sdx.generation import terms
 from sdx.hands import load_hand
+from sdx.hands.meshes import mesh_distance, mesh_surface
 from sdx.hands.model import GAP_TOLERANCE, MIN_PLATE_SPHERE_RADIUS
 from sdx.hands.primitives import primitive_sdf_numpy, sample_edges, sample_surface
 from sdx.hands.urdf import CollisionPrimitive
@@ -65,9 +66,18 @@ def _primitive_frames(hand) -> list[tuple[object, np.ndarray]]:
     return [(p, links[p.link][0].double().numpy() @ p.origin) for p in hand.config.urdf.primitives]
 
 
-def _inside_samples(kind: str, size, rng: np.random.Generator) -> np.ndarray:
+def _inside_samples(primitive, rng: np.random.Generator) -> np.ndarray:
     """Points `INSET` inside a primitive, in its frame: near every corner and edge, at face
     centres, and at random in the interior."""
+    kind, size = primitive.kind, primitive.size
+    if kind == "mesh":
+        # A convex hull: its vertices and face samples moved inward, 4 x INSET so that the
+        # grid's error (0.2 mm) stays well inside the margin; kept where at least 3 x INSET deep.
+        mesh = primitive.mesh.trimesh
+        corners = mesh.vertices + 8 * INSET * _unit(mesh.centroid - mesh.vertices)
+        faces, normals = mesh_surface(primitive.mesh, 0.004)
+        inner = np.concatenate([corners, faces - 4 * INSET * normals])
+        return inner[mesh_distance(primitive.mesh, inner) < -3 * INSET]
     if kind == "sphere":
         direction = rng.normal(size=(16, 3))
         direction /= np.linalg.norm(direction, axis=1, keepdims=True)
@@ -89,9 +99,13 @@ def _inside_samples(kind: str, size, rng: np.random.Generator) -> np.ndarray:
     return np.concatenate([rim, faces, interior])
 
 
-def _edge_points(kind: str, size, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+def _edge_points(primitive, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """Points on a primitive's corners, edges and rims (spheres: anywhere on the surface), with
     the outward direction a flat object would meet them from, in its frame."""
+    kind, size = primitive.kind, primitive.size
+    if kind == "mesh":  # hull vertices, met along their vertex normals
+        mesh = primitive.mesh.trimesh
+        return np.asarray(mesh.vertices), _unit(np.asarray(mesh.vertex_normals))
     if kind == "sphere":
         direction = rng.normal(size=(8, 3))
         direction /= np.linalg.norm(direction, axis=1, keepdims=True)
@@ -120,6 +134,10 @@ def _edge_points(kind: str, size, rng: np.random.Generator) -> tuple[np.ndarray,
     return points, normals
 
 
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
 def _rotation_taking_to_z(n: np.ndarray) -> np.ndarray:
     """(3, 3) rotations R with R n = e_z, for unit n (N, 3) -> (N, 3, 3)."""
     helper = np.where(np.abs(n[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
@@ -135,7 +153,7 @@ def test_object_samples_anywhere_inside_a_primitive_are_seen(name):
     hand, rng = _hand(name), np.random.default_rng(0)
     points = []
     for primitive, pose in _primitive_frames(hand):
-        local = _inside_samples(primitive.kind, primitive.size, rng)
+        local = _inside_samples(primitive, rng)
         points.append(local @ pose[:3, :3].T + pose[:3, 3])
     points = torch.tensor(np.concatenate(points), dtype=hand.dtype)
     # Move the hand so that each candidate's point lands on the one object sample at the origin.
@@ -152,7 +170,7 @@ def test_primitive_corners_edges_and_rims_inside_an_object_are_seen(name):
     hand, rng = _hand(name), np.random.default_rng(1)
     points, normals = [], []
     for primitive, pose in _primitive_frames(hand):
-        local, outward = _edge_points(primitive.kind, primitive.size, rng)
+        local, outward = _edge_points(primitive, rng)
         points.append(local @ pose[:3, :3].T + pose[:3, 3])
         normals.append(outward @ pose[:3, :3].T)
     points, normals = np.concatenate(points), np.concatenate(normals)

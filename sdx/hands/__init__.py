@@ -51,7 +51,7 @@ def resolve_hand(name_or_path: str | Path) -> tuple[HandConfig, dict[str, str]]:
 
     record = find_record("sdx.hands", name_or_path)
     spec = load_record(record)
-    config = load_hand_config(spec.config)
+    config = load_hand_config(spec.config, spec.overrides)
     if config.name != spec.name:
         from sdx.errors import ConfigError
 

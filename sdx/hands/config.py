@@ -229,8 +229,34 @@ def _looks_like_xml(path: Path) -> bool:
         return f.read(256).lstrip().startswith(b"<")
 
 
-def load_hand_config(path: str | Path) -> HandConfig:
-    """Read and validate a hand.yaml and the URDF it names."""
+def _urdf_file(r: _Reader, value: Any, folder: Path) -> Path:
+    """The URDF a hand.yaml's `urdf` names: a path (relative to the hand.yaml, or absolute), or
+    `{package: NAME, path: RELATIVE}`, a file inside an installed Python package."""
+    if isinstance(value, str):
+        return (folder / Path(value).expanduser()).resolve()
+    entry = r.mapping(value, "urdf", {"package", "path"})
+    if not isinstance(entry.get("package"), str) or not isinstance(entry.get("path"), str):
+        raise r.fail("urdf", "must be a path, or {package: NAME, path: FILE in that package}.")
+    import importlib.util
+
+    try:
+        found = importlib.util.find_spec(entry["package"])
+    except (ImportError, ValueError):
+        found = None
+    if found is None or not found.submodule_search_locations:
+        raise r.fail(
+            "urdf.package",
+            f"names Python package {entry['package']!r}, which is not installed; install it.",
+        )
+    file = Path(next(iter(found.submodule_search_locations))) / entry["path"]
+    if not file.is_file():
+        raise r.fail("urdf.path", f"names {file}, which is not in the installed package.")
+    return file.resolve()
+
+
+def load_hand_config(path: str | Path, overrides: dict[str, Any] | None = None) -> HandConfig:
+    """Read and validate a hand.yaml and the URDF it names; `overrides` replaces top-level keys
+    first (a plugin's variant of a hand, `HandSpec.overrides`)."""
     path = Path(path).expanduser().resolve()
     if not path.is_file():
         raise ConfigError(f"hand file {path} does not exist; give the path of a hand.yaml.")
@@ -250,6 +276,7 @@ def load_hand_config(path: str | Path) -> HandConfig:
         ) from error
     r = _Reader(path)
     raw = r.mapping(raw, "(top level)", TOP_KEYS)
+    raw = {**raw, **r.mapping(overrides or {}, "(overrides)", TOP_KEYS)}
     for key in REQUIRED_KEYS:
         if key not in raw:
             raise r.fail(key, "is required; see docs/hand-yaml.md.")
@@ -264,8 +291,6 @@ def load_hand_config(path: str | Path) -> HandConfig:
     side = raw.get("side", "right")
     if side not in ("right", "left"):
         raise r.fail("side", f"must be 'right' or 'left', got {side!r}.")
-    if not isinstance(raw["urdf"], str):
-        raise r.fail("urdf", "must be a path relative to the hand.yaml.")
     package_root = raw.get("package_root")
     if package_root is not None:
         if not isinstance(package_root, str):
@@ -273,7 +298,7 @@ def load_hand_config(path: str | Path) -> HandConfig:
         package_root = (path.parent / Path(package_root).expanduser()).resolve()
         if not package_root.is_dir():
             raise r.fail("package_root", f"names {package_root}, which is not a folder.")
-    urdf = read_urdf((path.parent / Path(raw["urdf"]).expanduser()).resolve(), package_root)
+    urdf = read_urdf(_urdf_file(r, raw["urdf"], path.parent), package_root)
     joints = tuple(j.name for j in urdf.joints if j.movable)
 
     palm_link = r.link(raw["palm_link"], "palm_link", urdf)

@@ -1,4 +1,8 @@
-"""Allegro Hand for sdx: an sdx-authored URDF with primitive collision geometry, and hand.yaml."""
+"""Allegro Hand for sdx: an sdx-authored URDF with primitive collision geometry, and hand.yaml.
+
+`allegro_vendor` is the same hand.yaml on the vendor's URDF as mani-skill installs it (19 boxes
+and four mesh fingertips): the same kinematics and link names, the vendor's collision model.
+"""
 
 from pathlib import Path
 
@@ -8,4 +12,15 @@ spec = HandSpec(
     name="allegro",
     config=Path(__file__).parent / "hand.yaml",
     description="Allegro Hand v4 (right), 16 actuated joints, four fingers",
+)
+
+vendor = HandSpec(
+    name="allegro_vendor",
+    config=spec.config,
+    description="Allegro Hand v4 (right) on the vendor's URDF from mani-skill (mesh fingertips)",
+    overrides={
+        "name": "allegro_vendor",
+        "urdf": {"package": "mani_skill", "path": "assets/robots/allegro/allegro_hand_right.urdf"},
+        "description": "Allegro Hand v4 (right), the vendor's collision model (boxes, mesh tips)",
+    },
 )

@@ -160,6 +160,9 @@ class _Model:
         spec = mujoco.MjSpec()
         # MjSpec reads angles (joint ranges) in degrees unless told otherwise; URDF limits are radians.
         spec.compiler.degree = False
+        # Vendor URDFs carry inertias that break the triangle inequality (mani-skill's Allegro);
+        # MuJoCo refuses those unless told to nudge them into a valid tensor.
+        spec.compiler.balanceinertia = True
         spec.option.timestep = timestep
         spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
         spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
