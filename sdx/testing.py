@@ -52,7 +52,8 @@ def assert_sapien_drives_reach_presets(
     with stiff PD drives; every joint must end within `tolerance` (rad or m) of its target.
 
     PhysX lets any two links collide unless one is the other's parent, so primitives that
-    overlap across a joint hold the joints off their targets: this catches that. Also checks
+    overlap across a joint hold the joints off their targets: this catches that (pairs listed
+    in hand.yaml's `ignore_collisions` are filtered, as sdx's simulators do). Also checks
     the URDF's joint count and total mass against hand.yaml.
     """
     import sapien
@@ -67,6 +68,15 @@ def assert_sapien_drives_reach_presets(
     assert abs(mass - hand.config.mass) <= 1e-3, (
         f"URDF mass {mass:.4f} kg, hand.yaml {hand.config.mass} kg"
     )
+    # The pairs hand.yaml declares overlapping by design are filtered, as sdx's simulators do.
+    from sdx.simulation.collision import exclusion_bits
+
+    bits = exclusion_bits(hand.config.ignore_collisions)
+    for link in robot.get_links():
+        for shape in link.get_collision_shapes() if link.get_name() in bits else ():
+            groups = shape.get_collision_groups()
+            groups[2] |= bits[link.get_name()]
+            shape.set_collision_groups(groups)
     joints = robot.get_active_joints()
     for preset in ("open", "closed"):
         q = hand.joints_from_actuated(hand.preset(preset)[None])[0]

@@ -67,6 +67,7 @@ TOP_KEYS = {
     "mount",
     "templates",
     "dexgraspbench",
+    "ignore_collisions",
 }
 REQUIRED_KEYS = (
     "format_version",
@@ -157,6 +158,8 @@ class HandConfig:
     """Named grasp types for template-based generators (raw; validated by the generator)."""
     dexgraspbench: DexGraspBenchLayout | None = None
     """The hand's pose layout in DexGraspBench's grasp files, where the plugin declares it."""
+    ignore_collisions: tuple[tuple[str, str], ...] = ()
+    """Link pairs (a, b), a < b, whose collision shapes overlap by design and never collide."""
 
     @property
     def urdf_path(self) -> Path:
@@ -441,6 +444,15 @@ def load_hand_config(path: str | Path, overrides: dict[str, Any] | None = None) 
     description = raw.get("description", "")
     if not isinstance(description, str):
         raise r.fail("description", "must be a string.")
+    ignored = raw.get("ignore_collisions") or []
+    if not isinstance(ignored, list) or not all(
+        isinstance(pair, list) and len(pair) == 2 for pair in ignored
+    ):
+        raise r.fail("ignore_collisions", "must be a list of [link, link] pairs.")
+    ignore_collisions = tuple(
+        tuple(sorted(r.link(link, "ignore_collisions", urdf) for link in pair))
+        for pair in ignored
+    )
 
     return HandConfig(
         path=path,
@@ -463,6 +475,7 @@ def load_hand_config(path: str | Path, overrides: dict[str, Any] | None = None) 
         mount=mount,
         templates=r.mapping(raw.get("templates"), "templates"),
         dexgraspbench=_dexgraspbench_layout(r, raw.get("dexgraspbench"), joints),
+        ignore_collisions=ignore_collisions,
     )
 
 

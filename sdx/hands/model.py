@@ -716,6 +716,7 @@ class Hand:
 
         Links joined by fixed joints form one rigid body; two bodies are adjacent (never
         checked) when a joint path joins them through bodies that carry no collision geometry.
+        Pairs the hand.yaml lists in `ignore_collisions` never collide either.
         """
         if hasattr(self, "_allowed_pairs"):
             return self._allowed_pairs
@@ -749,8 +750,12 @@ class Hand:
             return seen
 
         geometry_links = sorted({p.link for p in urdf.primitives})
+        ignored = {frozenset(pair) for pair in self.config.ignore_collisions}
         self._allowed_pairs = {
-            (a, b) for a in geometry_links for b in geometry_links if find(b) not in near(find(a))
+            (a, b)
+            for a in geometry_links
+            for b in geometry_links
+            if find(b) not in near(find(a)) and frozenset((a, b)) not in ignored
         }
         return self._allowed_pairs
 
