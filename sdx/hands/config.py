@@ -450,8 +450,7 @@ def load_hand_config(path: str | Path, overrides: dict[str, Any] | None = None) 
     ):
         raise r.fail("ignore_collisions", "must be a list of [link, link] pairs.")
     ignore_collisions = tuple(
-        tuple(sorted(r.link(link, "ignore_collisions", urdf) for link in pair))
-        for pair in ignored
+        tuple(sorted(r.link(link, "ignore_collisions", urdf) for link in pair)) for pair in ignored
     )
 
     return HandConfig(
