@@ -10,7 +10,10 @@ from __future__ import annotations
 import importlib.util
 import json
 
+import pytest
 import tomllib
+import torch
+import yaml
 
 from sdx.cli import main
 
@@ -83,3 +86,25 @@ def test_new_hand_from_a_urdf_drafts_its_fingers(tmp_path, tiny_hand, capsys):
     assert "approach: [0, 1.000, 0]" in text and "fingers_axis: [0, 0, 1.000]" in text
     capsys.readouterr()
     assert main(["hands", "check", str(tmp_path / "copy" / "sdx_hand_copy" / "hand.yaml")]) == 0
+
+
+@pytest.mark.parametrize("name", ["allegro", "leap", "shadow", "xhand"])
+def test_drafts_name_fingers_and_place_keypoints_as_the_built_in_hands_do(name, tmp_path):
+    """From a built-in hand's URDF alone, the draft finds its thumb (the finger off the row of
+    knuckles) and names the others from the thumb's side, as the built-in hand.yaml does; the
+    drafted keypoints load."""
+    from sdx.hands import load_hand
+    from sdx.hands.config import load_hand_config
+    from sdx.hands.scaffold import draft_hand_yaml
+
+    built_in = load_hand(name, dtype=torch.float64)
+    urdf = built_in.config.urdf
+    text, _, _ = draft_hand_yaml("draft", urdf.path.name, urdf)
+    drafted = yaml.safe_load(text)
+    assert set(drafted["fingers"]) == set(built_in.config.fingers)
+    for finger, links in drafted["fingers"].items():
+        assert links[-1] in built_in.config.fingers[finger], (finger, links)
+    (tmp_path / urdf.path.name).write_text(urdf.text)
+    (tmp_path / "hand.yaml").write_text(text)
+    config = load_hand_config(tmp_path / "hand.yaml")
+    assert {"wrist", "thumb_tip", "index_tip"} <= set(config.keypoints)

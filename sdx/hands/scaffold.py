@@ -2,8 +2,10 @@
 
 From a user's URDF, the hand.yaml is drafted from the kinematic tree: the root is the palm, each
 branch from it a finger, the last link with geometry on a branch its fingertip, the fingers'
-direction and the closing direction measured by forward kinematics. Every drafted value is
-marked in the file for the author to confirm. Without a URDF, a small two-finger example hand
+direction and the closing direction measured by forward kinematics; the thumb is the finger
+whose base stands apart from the row of the others, named from the end nearer the thumb; the
+keypoints sit at each finger's last three joints and the far end of its tip link's geometry.
+Every drafted value is marked in the file for the author to confirm. Without a URDF, a small two-finger example hand
 written by sdx is used, so the flow can be tried end to end.
 """
 
@@ -137,6 +139,82 @@ def _fingers_from_tree(urdf) -> list[list[str]]:
     return chains
 
 
+def _name_fingers(bases: np.ndarray, tips: np.ndarray) -> list[str]:
+    """Human finger names for chains whose bases (first links with geometry) and tips lie at
+    `bases` and `tips` (n, 3), palm frame, open hand. With three or more, the thumb is the chain
+    without which the other bases lie closest to a line (a row of knuckles); the others are
+    named index, middle, ... from the end of the row whose tip is nearer the thumb's tip. With
+    one or two, tree order."""
+    count = len(bases)
+    if count < 3:
+        return list(HUMAN_FINGERS[:count])
+
+    def row_residual(i: int) -> float:
+        others = np.delete(bases, i, axis=0)
+        return float(np.linalg.svd(others - others.mean(0), compute_uv=False)[1:].sum())
+
+    thumb = min(range(count), key=row_residual)
+    rest = [i for i in range(count) if i != thumb]
+    centre = bases[rest].mean(0)
+    direction = np.linalg.svd(bases[rest] - centre)[2][0]
+    along = {i: float((bases[i] - centre) @ direction) for i in rest}
+    row = sorted(rest, key=along.get)
+    if np.linalg.norm(tips[row[-1]] - tips[thumb]) < np.linalg.norm(tips[row[0]] - tips[thumb]):
+        row.reverse()
+    names = [""] * count
+    names[thumb] = "thumb"
+    for name, i in zip(HUMAN_FINGERS[1:], row, strict=False):
+        names[i] = name
+    return names
+
+
+KEYPOINT_JOINTS = {"thumb": ("cmc", "mcp", "ip"), "other": ("mcp", "pip", "dip")}
+"""The human joints a finger's last three movable joints are drafted as."""
+
+
+def _draft_keypoints(urdf, chains, names, poses, fingers_axis) -> list[str]:
+    """hand.yaml lines for keypoints drafted from the tree and the geometry: a finger's last
+    three movable joints (at their child links' origins), its tip the point of the tip link's
+    geometry farthest from the last joint, the wrist the palm geometry's far end against
+    `fingers_axis`."""
+    from sdx.hands.primitives import sample_surface
+
+    def samples(link: str) -> np.ndarray:
+        """Surface samples of `link`'s geometry in its own frame."""
+        parts = [
+            sample_surface(p, 0.003)[0] @ p.origin[:3, :3].T + p.origin[:3, 3]
+            for p in urdf.primitives
+            if p.link == link
+        ]
+        return np.concatenate(parts) if parts else np.zeros((1, 3))
+
+    def local(link: str, point: np.ndarray) -> str:
+        xyz = np.linalg.solve(poses[link], np.append(point, 1.0))[:3]
+        return "[" + ", ".join(f"{v:.4f}" if abs(v) > 5e-5 else "0" for v in xyz) + "]"
+
+    parent_joint = {j.child: j for j in urdf.joints}
+    palm = samples(urdf.root)
+    centre = palm.mean(0)
+    wrist = centre + ((palm - centre) @ fingers_axis).min() * fingers_axis
+    lines = [f"  wrist: {{link: {urdf.root}, xyz: {local(urdf.root, wrist)}}}   # check"]
+    for chain, finger in zip(chains, names, strict=True):
+        links, link = [], chain[-1]
+        while link in parent_joint and link != urdf.root:  # movable joints, tip to root
+            joint = parent_joint[link]
+            if joint.movable:
+                links.insert(0, joint.child)
+            link = joint.parent
+        kinds = KEYPOINT_JOINTS["thumb" if finger == "thumb" else "other"]
+        for kind, child in zip(kinds[::-1], links[::-1], strict=False):
+            lines.append(f"  {finger}_{kind}: {{link: {child}, xyz: [0, 0, 0]}}   # check")
+        tip_link = chain[-1]
+        points = samples(tip_link) @ poses[tip_link][:3, :3].T + poses[tip_link][:3, 3]
+        last = poses[links[-1]][:3, 3] if links else poses[tip_link][:3, 3]
+        tip = points[np.argmax(np.linalg.norm(points - last, axis=1))]
+        lines.append(f"  {finger}_tip: {{link: {tip_link}, xyz: {local(tip_link, tip)}}}   # check")
+    return lines
+
+
 def draft_hand_yaml(name: str, urdf_file: str, urdf) -> tuple[str, int, int]:
     """The text of a drafted hand.yaml for `urdf`, its number of movable joints and of actuated
     joints (those without a URDF <mimic>, which sdx reads as couplings)."""
@@ -159,10 +237,14 @@ def draft_hand_yaml(name: str, urdf_file: str, urdf) -> tuple[str, int, int]:
     closing = np.where(hi > 0, 0.6 * hi, 0.6 * lo)
     closing = np.clip(np.where(np.abs(closing) < 1e-9, lo + 0.6 * (hi - lo), closing), lo, hi)
 
-    def tip_positions(q: np.ndarray) -> np.ndarray:
+    def link_poses(q: np.ndarray) -> dict[str, np.ndarray]:
         frames = chain.forward_kinematics(torch.tensor(q[None]))
         palm_inv = torch.linalg.inv(frames[urdf.root].get_matrix()[0])
-        return np.stack([(palm_inv @ frames[c[-1]].get_matrix()[0])[:3, 3].numpy() for c in chains])
+        return {link: (palm_inv @ frames[link].get_matrix()[0]).numpy() for link in frames}
+
+    def tip_positions(q: np.ndarray) -> np.ndarray:
+        poses = link_poses(q)
+        return np.stack([poses[c[-1]][:3, 3] for c in chains])
 
     open_tips = tip_positions(zero)
     fingers_axis = open_tips.mean(0)
@@ -180,9 +262,14 @@ def draft_hand_yaml(name: str, urdf_file: str, urdf) -> tuple[str, int, int]:
     def vec(v: np.ndarray) -> str:
         return "[" + ", ".join(f"{x:.3f}" if abs(x) > 5e-4 else "0" for x in v) + "]"
 
-    finger_lines = "\n".join(
-        f"  {HUMAN_FINGERS[i]}: [{', '.join(c)}]" for i, c in enumerate(chains)
+    poses = link_poses(zero)
+    finger_names = _name_fingers(
+        np.stack([poses[c[0]][:3, 3] for c in chains]),
+        np.stack([poses[c[-1]][:3, 3] for c in chains]),
     )
+    order = sorted(range(len(chains)), key=lambda i: HUMAN_FINGERS.index(finger_names[i]))
+    finger_lines = "\n".join(f"  {finger_names[i]}: [{', '.join(chains[i])}]" for i in order)
+    keypoint_lines = "\n".join(_draft_keypoints(urdf, chains, finger_names, poses, fingers_axis))
     mimics = {j.name for j in urdf.joints if j.mimic is not None}
     closed = ", ".join(
         f"{n}: {v:.3f}" for n, v in zip(names, closing, strict=True) if n not in mimics
@@ -202,16 +289,18 @@ presets:
   open: {{}}          # every joint at 0 (clamped into its limits)
   closed: {{{closed}}}        # check: 60% of the way to each joint's closing limit
 
-fingers:           # check: which human finger each robot finger stands for
+fingers:           # check: the thumb is the finger set apart from the row of the others
 {finger_lines}
-fingertips: [{", ".join(c[-1] for c in chains)}]
+fingertips: [{", ".join(chains[i][-1] for i in order)}]
 
 contacts:
   auto:
     per_link: 4
     links: [{", ".join(contact_links)}]
 
-# keypoints: map the 21 human keypoints you can onto (link, xyz) to use human-prior methods.
+keypoints:         # check: a finger's last three joints, its tip the far end of its last link
+{keypoint_lines}
+
 friction: 0.8
 """
     return text, len(names), len(names) - len(mimics)
