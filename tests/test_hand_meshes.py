@@ -154,11 +154,21 @@ def random_state(hand, seed: int):
     return hand.forward_kinematics(hand.joints_from_actuated(z))
 
 
-def test_mimic_joints_are_couplings(hands):
+def test_mimic_joints_are_couplings(hands, tmp_path):
     meshy, _ = hands
     assert (meshy.dof, meshy.actuated_dof) == (4, 2)
     rule = meshy.config.coupling["a_2"]
     assert rule.ratio == {"a_1": 0.8} and rule.offset == pytest.approx(0.05)
+    # A mimic of a mimic follows the first joint: b_2 = 0.8 a_2 + 0.05 = 0.64 a_1 + 0.09.
+    folder = tmp_path / "chained"
+    mesh_hand_folder(folder)
+    urdf = folder / "hand.urdf"
+    urdf.write_text(urdf.read_text().replace('<mimic joint="b_1"', '<mimic joint="a_2"'))
+    chained = load_hand(folder / "hand.yaml", dtype=torch.float64)
+    rule = chained.config.coupling["b_2"]
+    assert rule.ratio == {"a_1": pytest.approx(0.64)} and rule.offset == pytest.approx(0.09)
+    report = check_hand(str(folder / "hand.yaml"))
+    assert next(c for c in report.results if c.name == "FK against yourdfpy").passed
 
 
 def test_mesh_distance_matches_the_primitive_twin(hands):
@@ -331,6 +341,16 @@ def test_new_hand_from_a_mesh_urdf_copies_its_meshes_and_synthesises(tmp_path, c
     ]
     write_urdf(source / "urdf", *[mesh_element(n) for n in names])
     urdf = source / "urdf" / "hand.urdf"
+    # A flange and a wrist joint above the palm, as arm-mounted vendor models have.
+    urdf.write_text(
+        urdf.read_text().replace(
+            "</robot>",
+            '<link name="flange"><collision><geometry><box size="0.05 0.05 0.01"/></geometry>'
+            '</collision></link><joint name="wrist" type="revolute"><parent link="flange"/>'
+            '<child link="palm"/><origin xyz="0 0 0.04"/><axis xyz="0 0 1"/>'
+            '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>',
+        )
+    )
     assert main(["hands", "new", "meshy", "--urdf", str(urdf), "--out", str(tmp_path)]) == 0
     package = tmp_path / "meshy" / "sdx_hand_meshy"
     assert sorted(p.name for p in (package / "meshes").iterdir()) == [
@@ -338,7 +358,9 @@ def test_new_hand_from_a_mesh_urdf_copies_its_meshes_and_synthesises(tmp_path, c
         "proximal.obj",
         "tip.stl",
     ]
-    assert "package://" not in (package / "hand.urdf").read_text()
+    copied = (package / "hand.urdf").read_text()
+    assert "package://" not in copied and "flange" not in copied
+    assert "joints wrist are left out" in (tmp_path / "meshy" / "README.md").read_text()
     assert_hand_conforms(package / "hand.yaml")
 
     hand = load_hand(package / "hand.yaml")

@@ -192,16 +192,24 @@ def _check_fk_finite(hand, report: HandReport, seed: int) -> None:
 
 
 def _check_fk_reference(hand, report: HandReport, seed: int) -> None:
-    """sdx's forward kinematics against yourdfpy's, an independent URDF reader."""
+    """sdx's forward kinematics against yourdfpy's, an independent URDF reader.
+
+    yourdfpy is given every joint's value, the URDF's <mimic> elements removed: it resolves a
+    mimic of a mimic as 0 + offset, and sdx reads mimics as couplings (checked above)."""
+    import io
+    import re
+
     import numpy as np
     import yourdfpy
 
+    text = re.sub(r"<mimic\b[^>]*/>", "", hand.config.urdf.text)
     urdf = yourdfpy.URDF.load(
-        str(hand.config.urdf_path),
+        io.BytesIO(text.encode()),
         build_scene_graph=True,
         load_meshes=False,
         build_collision_scene_graph=False,
         load_collision_meshes=False,
+        filename_handler=lambda name: name,
     )
     g = torch.Generator().manual_seed(seed + 2)
     z = hand.actuated_lower + torch.rand(

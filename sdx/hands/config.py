@@ -323,10 +323,11 @@ def load_hand_config(path: str | Path, overrides: dict[str, Any] | None = None) 
     # A URDF <mimic> is a coupling the hand.yaml need not repeat (its own entry wins); a joint
     # that mimics a mimic joint follows that joint's source.
     mimic = {j.name: j.mimic for j in urdf.joints if j.mimic is not None}
+    declared = set(coupling)
     for joint, (source, multiplier, offset) in mimic.items():
-        if joint in coupling:
+        if joint in declared:
             continue
-        while source in mimic and source not in coupling:
+        while source in mimic and source not in declared:
             inner, inner_multiplier, inner_offset = mimic[source]
             source, multiplier, offset = (
                 inner,

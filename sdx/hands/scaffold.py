@@ -306,6 +306,58 @@ friction: 0.8
     return text, len(names), len(names) - len(mimics)
 
 
+def _palm_link(urdf) -> str:
+    """The link where the fingers branch: the deepest common ancestor of the fingertips (the
+    root unless a flange, base or wrist links come first)."""
+    parent = {j.child: j.parent for j in urdf.joints}
+
+    def ancestry(link: str) -> list[str]:
+        path = [link]
+        while path[-1] in parent:
+            path.append(parent[path[-1]])
+        return path[::-1]
+
+    paths = [ancestry(chain[-1]) for chain in _fingers_from_tree(urdf)]
+    palm = urdf.root
+    for links in zip(*paths, strict=False):
+        if len(set(links)) > 1:
+            break
+        palm = links[0]
+    return palm
+
+
+def _cut_above(urdf_file: Path, palm: str) -> list[str]:
+    """Rewrite the URDF copy at `urdf_file` with `palm` as its root: the links above it (and
+    anything else hanging from them) and their joints are left out. Returns the names of the
+    movable joints left out."""
+    from xml.etree import ElementTree
+
+    tree = ElementTree.parse(urdf_file)
+    robot = tree.getroot()
+    joints = robot.findall("joint")
+    children: dict[str, list[str]] = {}
+    for joint in joints:
+        children.setdefault(joint.find("parent").get("link"), []).append(
+            joint.find("child").get("link")
+        )
+    keep, frontier = {palm}, [palm]
+    while frontier:
+        for child in children.get(frontier.pop(), []):
+            keep.add(child)
+            frontier.append(child)
+    dropped = []
+    for joint in joints:
+        if joint.find("parent").get("link") not in keep:  # above the palm, or into it
+            if joint.get("type") != "fixed":
+                dropped.append(joint.get("name"))
+            robot.remove(joint)
+    for link in robot.findall("link"):
+        if link.get("name") not in keep:
+            robot.remove(link)
+    tree.write(urdf_file, encoding="unicode", xml_declaration=False)
+    return dropped
+
+
 def _copy_urdf(urdf_path: Path, package: Path, package_root: Path | None) -> int:
     """Copy the URDF into `package` with every mesh it names, under `package/meshes/`, the
     filenames in the copy rewritten to match; returns the number of mesh files copied.
@@ -338,6 +390,22 @@ def _copy_urdf(urdf_path: Path, package: Path, package_root: Path | None) -> int
             text = re.sub(pattern, lambda m: m.group(1) + new_name + m.group(2), text)  # noqa: B023
     (package / urdf_path.name).write_text(text)
     return len(taken)
+
+
+def _overlapping_pairs(hand_yaml: Path) -> list[tuple[str, str]]:
+    """Link pairs whose collision shapes overlap by more than the check's tolerance at the open
+    preset (the drafted hand's), sorted."""
+    from sdx.hands.check import SELF_COLLISION_TOLERANCE
+    from sdx.hands.config import load_hand_config
+    from sdx.hands.model import Hand
+
+    hand = Hand(load_hand_config(hand_yaml), dtype=torch.float64)
+    state = hand.forward_kinematics(hand.joints_from_actuated(hand.preset("open")[None]))
+    distance = hand._primitive_distances(state, state.surface_points)[0]
+    distance = distance.masked_fill(~hand._self_collision_mask, float("inf"))
+    deep = (distance < -SELF_COLLISION_TOLERANCE).nonzero().tolist()
+    links = hand._surface_link.tolist()
+    return sorted({tuple(sorted((hand.links[links[s]], hand.primitive_links[p]))) for s, p in deep})
 
 
 def create_hand_plugin(
@@ -375,8 +443,17 @@ def create_hand_plugin(
         pkg = staging / package
         pkg.mkdir(parents=True)
         (staging / "tests").mkdir()
+        cut = ""
         if urdf is not None:
             _copy_urdf(urdf_path, pkg, package_root)
+            palm = _palm_link(urdf)
+            if palm != urdf.root:
+                dropped = _cut_above(pkg / urdf_file, palm)
+                cut = (
+                    f"; the copy starts at `{palm}`, where the fingers branch: the links above it"
+                    + (f" and their joints {', '.join(dropped)}" if dropped else "")
+                    + " are left out (sdx's wrist pose is the palm's)"
+                )
         else:
             fingers = "".join(
                 EXAMPLE_FINGER.format(f=f, x=x)
@@ -386,12 +463,20 @@ def create_hand_plugin(
         urdf = read_urdf(pkg / urdf_file)
         hand_yaml, dof, actuated = draft_hand_yaml(name, urdf_file, urdf)
         (pkg / "hand.yaml").write_text(hand_yaml)
+        overlapping = _overlapping_pairs(pkg / "hand.yaml")
+        if overlapping:
+            pairs = ", ".join(f"[{a}, {b}]" for a, b in overlapping)
+            (pkg / "hand.yaml").write_text(
+                hand_yaml + "# check: these links' shapes overlap at the open preset; if by design"
+                " (a joint's housing), keep them here, else fix the geometry\n"
+                f"ignore_collisions: [{pairs}]\n"
+            )
         (pkg / "__init__.py").write_text(INIT.format(name=name, description=f"{name} hand"))
         (staging / "pyproject.toml").write_text(
             PYPROJECT.format(name=name, dash=name.replace("_", "-"), package=package)
         )
         (staging / "README.md").write_text(
-            README.format(name=name, package=package, urdf=urdf_file, source=source)
+            README.format(name=name, package=package, urdf=urdf_file, source=source + cut)
         )
         (staging / "tests" / f"test_{name}.py").write_text(
             TEST.format(name=name, package=package, dof=dof, actuated=actuated)

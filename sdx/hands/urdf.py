@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import logging
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -138,6 +139,8 @@ def read_urdf(path: Path, package_root: Path | None = None) -> UrdfModel:
         ElementTree.fromstring(text)
     except ElementTree.ParseError as error:
         raise ConfigError(f"URDF {path} could not be parsed ({error}); fix the XML.") from error
+    # yourdfpy warns about what sdx reads itself (mimic chains, through its couplings).
+    logging.getLogger("yourdfpy").setLevel(logging.ERROR)
     try:
         urdf = yourdfpy.URDF.load(
             str(path),
