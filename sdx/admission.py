@@ -5,7 +5,7 @@ of the stages before it:
 
 | stage | passes when | records |
 |---|---|---|
-| a_coll | penetration at the grasp keyframe ≤ `max_penetration` | a_coll, a_coll_penetration_mm |
+| a_coll | at the grasp keyframe: hand/object penetration ≤ `max_penetration` (2 mm), the hand below the table ≤ `max_table_penetration` (1 mm), self-penetration ≤ `max_self_penetration` (1 mm) | a_coll, a_coll_penetration_mm, a_coll_table_mm, a_coll_self_mm |
 | a_fc | force closure, Q_FC > 0 (`fc_success` of the metrics) | a_fc |
 | a_ik | the UR5e reaches pregrasp → grasp → squeeze → lift (`sdx.arm.check_reach`) | a_ik, ik_reason |
 | a_lift | y = 1[max_{t ≥ t_lift}(z_t − z_0) > 0.1 m] in a simulated lift on the arm | a_lift, lift_reason, lift_dz_max |
@@ -52,6 +52,8 @@ GATES = ("a_coll", "a_fc", "a_ik", "a_lift")
 ADMISSION_RECORDS = (
     *GATES,
     "a_coll_penetration_mm",
+    "a_coll_table_mm",
+    "a_coll_self_mm",
     "ik_reason",
     "ik_position_error_mm",
     "ik_orientation_error_rad",
@@ -71,6 +73,12 @@ class AdmissionConfig:
     max_penetration: float = CONTACT_THRESHOLD
     """A_coll: deepest hand/object interpenetration allowed at the grasp keyframe (m). 2 mm, the
     contact band of docs/design.md §4: a point up to 2 mm inside counts as touching, deeper is collision."""
+    max_table_penetration: float = 0.001
+    """A_coll: deepest point of the hand's collision shapes below the table (the object's support
+    plane) allowed at the grasp keyframe (m)."""
+    max_self_penetration: float = 0.001
+    """A_coll: deepest penetration of one link into a non-adjacent link allowed at the grasp
+    keyframe (m; `Hand.self_penetration`)."""
     reach: ReachConfig = field(default_factory=ReachConfig)
     """A_IK settings (5 mm / 0.05 rad, 4 waypoints per segment, 5 mm arm clearance)."""
     scene: TableScene = field(default_factory=TableScene)
@@ -107,6 +115,32 @@ def _finite_reasons(batch: GraspBatch) -> list[str]:
         )
         for j, w in zip(joints_ok.tolist(), wrist_ok.tolist(), strict=True)
     ]
+
+
+def _table_and_self_mm(
+    hand, obj, batch: GraspBatch, rows: np.ndarray, chunk: int = 64
+) -> tuple[np.ndarray, np.ndarray]:
+    """(len(rows),) twice: the hand's deepest point below the object's support plane (0 without
+    one) and its deepest self-penetration, at the grasp keyframe (mm)."""
+    from sdx.objects.support import primitive_heights, support_plane_of
+
+    plane = support_plane_of(obj)
+    table, own = [], []
+    with torch.no_grad():
+        for start in range(0, len(rows), chunk):
+            index = torch.as_tensor(rows[start : start + chunk])
+            state = hand.forward_kinematics(
+                batch.grasp_joints[index].to(hand.dtype), batch.grasp_wrist[index].to(hand.dtype)
+            )
+            below = torch.zeros(len(index), dtype=torch.float64)
+            if plane is not None:
+                heights = primitive_heights(hand, state, plane).double()
+                below = (-heights).clamp(min=0).amax(-1)
+            table.append(below.numpy())
+            own.append(hand.self_penetration(state).double().numpy())
+    if not table:
+        return np.zeros(0), np.zeros(0)
+    return 1000.0 * np.concatenate(table), 1000.0 * np.concatenate(own)
 
 
 def _hand_into_object_mm(
@@ -198,19 +232,32 @@ def admit_batch(
         penetration_mm[finite] = _hand_into_object_mm(hand, obj, batch, np.flatnonzero(finite))
         penetration_source = "hand surface samples into the object SDF (admission)"
     penetration_mm[~finite] = np.nan
-    a_coll = finite & (penetration_mm <= 1000.0 * config.max_penetration)
-    fail("a_coll", ~finite, finite_reason)
-    fail(
-        "a_coll",
-        ~a_coll,
-        np.array(
-            [
-                f"penetration {p:.2f} mm > {1000 * config.max_penetration:.1f} mm at the grasp keyframe"
-                for p in penetration_mm
-            ],
-            dtype=object,
-        ),
+    table_mm, self_mm = np.full(count, np.nan), np.full(count, np.nan)
+    if "table_penetration_mm" in batch.records and "self_penetration_mm" in batch.records:
+        table_mm = np.asarray(batch.records["table_penetration_mm"], dtype=float).copy()
+        self_mm = np.asarray(batch.records["self_penetration_mm"], dtype=float).copy()
+    else:
+        rows = np.flatnonzero(finite)
+        table_mm[rows], self_mm[rows] = _table_and_self_mm(hand, obj, batch, rows)
+    limits = (
+        ("penetration", penetration_mm, config.max_penetration, "into the object"),
+        ("table", table_mm, config.max_table_penetration, "below the table"),
+        ("self", self_mm, config.max_self_penetration, "self-penetration"),
     )
+    fail("a_coll", ~finite, finite_reason)
+    for _, depth_mm, limit, what in limits:
+        fail(
+            "a_coll",
+            finite & ~(np.nan_to_num(depth_mm, nan=np.inf) <= 1000.0 * limit),
+            np.array(
+                [
+                    f"{what} {d:.2f} mm > {1000 * limit:.1f} mm at the grasp keyframe"
+                    for d in depth_mm
+                ],
+                dtype=object,
+            ),
+        )
+    a_coll = finite & (failed == "")
     seconds["a_coll"] = time.perf_counter() - tick
 
     # A_FC.
@@ -324,6 +371,8 @@ def admit_batch(
     columns = {
         "a_coll": a_coll,
         "a_coll_penetration_mm": penetration_mm,
+        "a_coll_table_mm": table_mm,
+        "a_coll_self_mm": self_mm,
         "a_fc": a_fc,
         "a_ik": a_ik,
         "ik_reason": ik_reason.astype(str),

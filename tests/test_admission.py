@@ -177,6 +177,23 @@ def test_metrics_records_are_used_when_present_and_computed_when_not(gripper):
     assert pinch.meta["admission"]["fc_source"].startswith("sdx.metrics")
 
 
+def test_collision_gate_refuses_the_table_and_self_penetration(gripper):
+    """A_coll = into the object <= 2 mm, below the table <= 1 mm and self-penetration <= 1 mm,
+    each named in the reason; the metrics' records are read where they exist."""
+    batch = _fates_batch(gripper).select(np.array([1, 1, 1, 1]))  # no force closure: stops at a_fc
+    batch.set_record("penetration_mm", np.array([0.5, 0.5, 0.5, 2.5]))
+    batch.set_record("table_penetration_mm", np.array([0.9, 1.5, 0.0, 0.0]))
+    batch.set_record("self_penetration_mm", np.array([0.9, 0.0, 1.2, 0.0]))
+    admit_batch(gripper, AnalyticBox(), batch, load_simulator("sapien"))
+    r = batch.records
+    assert r["failed_stage"].tolist() == ["a_fc", "a_coll", "a_coll", "a_coll"]
+    reasons = r["admission_reason"].tolist()
+    assert reasons[1].startswith("below the table 1.50 mm > 1.0 mm")
+    assert reasons[2].startswith("self-penetration 1.20 mm > 1.0 mm")
+    assert reasons[3].startswith("into the object 2.50 mm > 2.0 mm")
+    np.testing.assert_array_equal(r["a_coll_table_mm"], [0.9, 1.5, 0.0, 0.0])
+
+
 def test_funnel_rates_are_among_grounded_candidates():
     records = {
         "a_fc": np.array([1, 1, 1, 1, 0, 0], bool),

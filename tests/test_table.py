@@ -295,3 +295,37 @@ def test_simulators_start_the_object_in_its_resting_pose(name, tmp_path):
     assert _quaternion_angle(start[3:], world_from_object[:3, :3]) < 0.01
     # It rests: nothing moves it while the hand stays away.
     assert np.abs(result.trajectory.object_pose[:, :3] - start[:3]).max() < 2e-3
+
+
+def test_plane_depth_of_every_primitive_matches_python_fcl(xhand):
+    """The table depth A_coll reads (`primitive_heights`, analytic) against python-fcl's
+    halfspace contacts, primitive by primitive, at random hand states."""
+    import fcl
+
+    actuated, wrist = _random_states(xhand, 4, seed=2)
+    state = xhand.forward_kinematics(xhand.joints_from_actuated(actuated), wrist)
+    normal = np.array([0.2, 0.3, 0.93]) / np.linalg.norm([0.2, 0.3, 0.93])
+    plane = SupportPlane(normal, 0.005)
+    ours = (-primitive_heights(xhand, state, plane).double()).clamp(min=0).numpy()  # (B, P)
+    table = fcl.CollisionObject(fcl.Halfspace(normal, 0.005), fcl.Transform())
+    request = fcl.CollisionRequest(enable_contact=True, num_max_contacts=16)
+    column, compared = 0, 0
+    for group in xhand.primitive_groups:
+        poses = state.primitive_poses(group).double().numpy()
+        for p in range(len(group.link_index)):
+            size = [float(x) for x in group.size[p]]
+            shape = {
+                "sphere": lambda: fcl.Sphere(size[0]),
+                "box": lambda: fcl.Box(*(2 * np.array(size))),
+                "cylinder": lambda: fcl.Cylinder(size[0], 2 * size[1]),
+            }[group.kind]()
+            for b in range(len(poses)):
+                pose = poses[b, p]
+                result = fcl.CollisionResult()
+                placed = fcl.CollisionObject(shape, fcl.Transform(pose[:3, :3], pose[:3, 3]))
+                fcl.collide(table, placed, request, result)
+                depth = max((c.penetration_depth for c in result.contacts), default=0.0)
+                assert abs(depth - ours[b, column]) < 1e-5, (group.kind, p, b)
+                compared += depth > 0
+            column += 1
+    assert compared > 10  # the states put a good part of the hand below the plane
