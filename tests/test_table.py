@@ -314,11 +314,12 @@ def test_plane_depth_of_every_primitive_matches_python_fcl(xhand):
         poses = state.primitive_poses(group).double().numpy()
         for p in range(len(group.link_index)):
             size = [float(x) for x in group.size[p]]
-            shape = {
-                "sphere": lambda: fcl.Sphere(size[0]),
-                "box": lambda: fcl.Box(*(2 * np.array(size))),
-                "cylinder": lambda: fcl.Cylinder(size[0], 2 * size[1]),
-            }[group.kind]()
+            if group.kind == "sphere":
+                shape = fcl.Sphere(size[0])
+            elif group.kind == "box":
+                shape = fcl.Box(*(2 * np.array(size)))
+            else:
+                shape = fcl.Cylinder(size[0], 2 * size[1])
             for b in range(len(poses)):
                 pose = poses[b, p]
                 result = fcl.CollisionResult()
