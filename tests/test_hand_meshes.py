@@ -373,3 +373,16 @@ def test_new_hand_from_a_mesh_urdf_copies_its_meshes_and_synthesises(tmp_path, c
     batch = synthesize(hand, obj, dataclasses.replace(spec, refiner_config=small), 4, seed=0)
     metrics = evaluate_grasps(hand, obj, batch.grasp_joints, batch.grasp_wrist)
     assert len(metrics["penetration_mm"]) == 4 and np.isfinite(metrics["penetration_mm"]).all()
+
+
+def test_continuous_joints_get_a_full_turn(tmp_path, cache):
+    folder = tmp_path / "continuous"
+    mesh_hand_folder(folder)
+    urdf = folder / "hand.urdf"
+    text = urdf.read_text().replace(
+        '<joint name="a_1" type="revolute">', '<joint name="a_1" type="continuous">'
+    )
+    urdf.write_text(text)
+    hand = load_hand(folder / "hand.yaml", dtype=torch.float64)
+    index = hand.joint_names.index("a_1")
+    assert (float(hand.lower[index]), float(hand.upper[index])) == pytest.approx((-np.pi, np.pi))
