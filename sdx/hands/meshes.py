@@ -3,9 +3,10 @@
 A vendor URDF gives each link a collision mesh. sdx reads it (OBJ, STL, PLY, GLB, DAE: what
 trimesh reads), applies the URDF's `scale`, and builds, once per mesh and cached on disk:
 
-- a fine grid SDF of the mesh (`MESH_SDF`: 2 mm nodes refined to 0.5 mm near the surface, the
-  object grid's design), which the hand queries for exact-primitive work: object points inside
-  the hand, self-penetration, the metrics. Checked against Warp's exact distance in the tests;
+- a grid SDF of the mesh (`MESH_SDF`: the object grid's design, 4 mm nodes refined to 1 mm
+  near the surface), which the hand queries for exact-primitive work: object points inside the
+  hand, self-penetration, the metrics. Within 0.2 mm of Warp's exact distance near the surface
+  on the meshes tried; the tests check it against analytic twins and trimesh to 0.3 mm;
 - a sphere cover fitted to the mesh (`fit_spheres`): spheres inscribed in the mesh, centred on
   an interior lattice and grown to the surface, chosen greedily until every surface sample lies
   within `COVER_TOLERANCE` of a sphere (at most `COVER_MAX_SPHERES`); the largest distance left
