@@ -7,7 +7,7 @@ of the stages before it:
 |---|---|---|
 | a_coll | at the grasp keyframe: hand/object penetration ≤ `max_penetration` (2 mm), the hand below the table ≤ `max_table_penetration` (1 mm), self-penetration ≤ `max_self_penetration` (1 mm) | a_coll, a_coll_penetration_mm, a_coll_table_mm, a_coll_self_mm |
 | a_fc | force closure, Q_FC > 0 (`fc_success` of the metrics) | a_fc |
-| a_ik | the UR5e reaches pregrasp → grasp → squeeze → lift (`sdx.arm.check_reach`) | a_ik, ik_reason |
+| a_ik | the UR5e reaches pregrasp → grasp → squeeze → lift (`sdx.arm.check_reach`); along that path the hand's depth below the table and into the arm is recorded (open up to the grasp pose, squeezed from it on) and, with `gate_hand_path`, must stay ≤ 1 mm | a_ik, ik_reason, ik_hand_table_mm, ik_hand_arm_mm |
 | a_lift | y = 1[max_{t ≥ t_lift}(z_t − z_0) > 0.1 m] in a simulated lift on the arm | a_lift, lift_reason, lift_dz_max |
 
 and `admitted` (all four), `failed_stage` (the first failing gate, "" when admitted) and
@@ -55,6 +55,8 @@ ADMISSION_RECORDS = (
     "a_coll_table_mm",
     "a_coll_self_mm",
     "ik_reason",
+    "ik_hand_table_mm",
+    "ik_hand_arm_mm",
     "ik_position_error_mm",
     "ik_orientation_error_rad",
     "lift_reason",
@@ -86,6 +88,12 @@ class AdmissionConfig:
     on_arm: bool = True
     """Simulate the lift with the hand on the UR5e along the IK joint path; False: the floating hand
     follows the same palm path (for simulators without the arm, e.g. mujoco)."""
+    gate_hand_path: bool = False
+    """A_IK also refuses a path along which the hand goes more than `max_table_penetration` below
+    the table or `max_self_penetration` into the arm (`ik_hand_table_mm`, `ik_hand_arm_mm` are
+    recorded either way). Off by default: on the quick XHand bench 53 of 176 IK-valid candidates
+    arrive at the grasp pose with their open (pregrasp) fingers below the table, a defect of the
+    methods' pregrasp poses to fix before the gate counts it (docs/simulation.md)."""
     ik_seed: int = 0
     """Seed of the IK restarts (random seeds inside the joint limits)."""
     convex_threshold: float = 0.05
@@ -120,8 +128,8 @@ def _finite_reasons(batch: GraspBatch) -> list[str]:
 def _table_and_self_mm(
     hand, obj, batch: GraspBatch, rows: np.ndarray, chunk: int = 64
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(len(rows),) twice: the hand's deepest point below the object's support plane (0 without
-    one) and its deepest self-penetration, at the grasp keyframe (mm)."""
+    """(len(rows),) twice: the hand's deepest point below the object's support plane (NaN for an
+    object without one) and its deepest self-penetration, at the grasp keyframe (mm)."""
     from sdx.objects.support import primitive_heights, support_plane_of
 
     plane = support_plane_of(obj)
@@ -132,7 +140,7 @@ def _table_and_self_mm(
             state = hand.forward_kinematics(
                 batch.grasp_joints[index].to(hand.dtype), batch.grasp_wrist[index].to(hand.dtype)
             )
-            below = torch.zeros(len(index), dtype=torch.float64)
+            below = torch.full((len(index),), float("nan"), dtype=torch.float64)
             if plane is not None:
                 heights = primitive_heights(hand, state, plane).double()
                 below = (-heights).clamp(min=0).amax(-1)
@@ -141,6 +149,62 @@ def _table_and_self_mm(
     if not table:
         return np.zeros(0), np.zeros(0)
     return 1000.0 * np.concatenate(table), 1000.0 * np.concatenate(own)
+
+
+def _hand_along_path(
+    hand,
+    arm,
+    scene: TableScene,
+    tool_from_palm: np.ndarray,
+    joint_path: torch.Tensor,
+    grasp_waypoint: int,
+    open_joints: torch.Tensor,
+    closed_joints: torch.Tensor,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The hand along its arm path (B, W, dof): at every waypoint, with the joints the simulator
+    holds there (`open_joints` (B, dof) up to the grasp pose, `closed_joints` from it on; both
+    at the grasp pose), the deepest point of its collision shapes below the table and the deepest
+    overlap of its collision spheres with the arm's, the wrist link that carries it left out.
+
+    Returns per candidate: table depth (m), the waypoint of it, arm overlap (m), the waypoint of it.
+    """
+    from sdx.objects.support import SupportPlane, primitive_heights
+
+    batch, width, dof = joint_path.shape
+    dtype = hand.dtype
+    base = torch.as_tensor(scene.arm_base_pose(), dtype=arm.dtype)
+    # The grasp waypoint twice: arriving open, then closed.
+    steps = list(range(grasp_waypoint + 1)) + list(range(grasp_waypoint, width))
+    q = joint_path[:, steps].to(arm.dtype)  # (B, S, dof)
+    flat_q = q.reshape(-1, dof)
+    palm = base @ arm.forward_kinematics(flat_q) @ torch.as_tensor(tool_from_palm, dtype=arm.dtype)
+    closed = torch.tensor([i > grasp_waypoint for i in range(len(steps))])
+    joints = torch.where(closed[None, :, None], closed_joints[:, None], open_joints[:, None])
+    state = hand.forward_kinematics(joints.reshape(-1, hand.dof).to(dtype), palm.to(dtype))
+    table = SupportPlane(np.array([0.0, 0.0, 1.0]), float(scene.table_top))
+    below = (-primitive_heights(hand, state, table)).amax(-1).clamp(min=0).reshape(batch, -1)
+    carrier = arm.sphere_link_index == arm.links.index("ur5e_wrist_3_link")
+    arm_centres = arm.sphere_world(flat_q, base)[:, ~carrier].to(dtype)
+    arm_radii = arm.sphere_radii[~carrier].to(dtype)
+    overlap = (
+        (
+            hand.sphere_radii[None, :, None]
+            + arm_radii[None, None, :]
+            - torch.cdist(state.sphere_centers, arm_centres)
+        )
+        .amax((-1, -2))
+        .clamp(min=0)
+        .reshape(batch, -1)
+    )
+    where = torch.tensor(steps)
+    table_depth, table_at = below.max(-1)
+    arm_depth, arm_at = overlap.max(-1)
+    return (
+        table_depth.double().numpy(),
+        where[table_at].numpy(),
+        arm_depth.double().numpy(),
+        where[arm_at].numpy(),
+    )
 
 
 def _hand_into_object_mm(
@@ -245,10 +309,12 @@ def admit_batch(
         ("self", self_mm, config.max_self_penetration, "self-penetration"),
     )
     fail("a_coll", ~finite, finite_reason)
-    for _, depth_mm, limit, what in limits:
+    for name, depth_mm, limit, what in limits:
+        # NaN is a value not measured: no table under an object without one, else a failure.
+        unmeasured = -np.inf if name == "table" else np.inf
         fail(
             "a_coll",
-            finite & ~(np.nan_to_num(depth_mm, nan=np.inf) <= 1000.0 * limit),
+            finite & ~(np.nan_to_num(depth_mm, nan=unmeasured) <= 1000.0 * limit),
             np.array(
                 [
                     f"{what} {d:.2f} mm > {1000 * limit:.1f} mm at the grasp keyframe"
@@ -298,6 +364,7 @@ def admit_batch(
     ik_orientation = np.full(count, np.nan)
     joint_path = None
     keyframe_waypoint: tuple[int, ...] = ()
+    path_table_mm, path_arm_mm = np.full(count, np.nan), np.full(count, np.nan)
     world_from_object = torch.as_tensor(scene.object_pose(obj), dtype=arm.dtype)
     if len(ik_rows):
         index = torch.as_tensor(ik_rows)
@@ -317,6 +384,37 @@ def admit_batch(
         ik_orientation[ik_rows] = reach.orientation_error.double().cpu().numpy()
         joint_path = reach.joint_path.detach().double().cpu().numpy()
         keyframe_waypoint = tuple(reach.keyframe_waypoint)
+        # The hand along the same path: how far below the table and into the arm it goes.
+        valid_rows = np.flatnonzero(valid)
+        if len(valid_rows):
+            chosen = torch.as_tensor(ik_rows[valid_rows])
+            table_m, table_w, arm_m, arm_w = _hand_along_path(
+                hand,
+                arm,
+                scene,
+                tool_from_palm,
+                reach.joint_path[torch.as_tensor(valid_rows)],
+                keyframe_waypoint[1],
+                batch.pregrasp_joints[chosen],
+                batch.squeeze_joints[chosen],
+            )
+            path_table_mm[chosen.numpy()] = 1000.0 * table_m
+            path_arm_mm[chosen.numpy()] = 1000.0 * arm_m
+            if config.gate_hand_path:
+                names = dict(zip(keyframe_waypoint, reach.keyframes, strict=True))
+                for k, row in enumerate(chosen.tolist()):
+                    why, at = "", 0
+                    if table_m[k] > config.max_table_penetration:
+                        why, at = (
+                            f"the hand goes {1000 * table_m[k]:.1f} mm below the table",
+                            table_w[k],
+                        )
+                    elif arm_m[k] > config.max_self_penetration:
+                        why, at = f"the hand overlaps the arm by {1000 * arm_m[k]:.1f} mm", arm_w[k]
+                    if why:
+                        a_ik[row] = False
+                        where = names.get(int(at), "between keyframes")
+                        ik_reason[row] = f"{why} at waypoint {int(at)} ({where})"
     fail("a_ik", ~a_ik, ik_reason)
     seconds["a_ik"] = time.perf_counter() - tick
 
@@ -373,6 +471,8 @@ def admit_batch(
         "a_coll_penetration_mm": penetration_mm,
         "a_coll_table_mm": table_mm,
         "a_coll_self_mm": self_mm,
+        "ik_hand_table_mm": path_table_mm,
+        "ik_hand_arm_mm": path_arm_mm,
         "a_fc": a_fc,
         "a_ik": a_ik,
         "ik_reason": ik_reason.astype(str),

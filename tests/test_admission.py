@@ -145,6 +145,9 @@ def test_every_stage_records_where_and_why_a_candidate_fails(gripper):
         r["lift_dz_max"][0] > 0.1 and r["lift_dz_max"][5] < 0.05
     )  # y = 1[max dz > 0.1 m] from the rollout
     assert np.isnan(r["lift_dz_max"][[1, 2, 3, 4]]).all()  # not simulated
+    # The hand along the arm path, measured where IK holds: clear of the table and the arm.
+    assert np.isfinite(r["ik_hand_table_mm"][[0, 5]]).all() and r["ik_hand_table_mm"][0] < 1.0
+    assert r["ik_hand_arm_mm"][0] < 1.0 and np.isnan(r["ik_hand_table_mm"][[1, 2, 3, 4]]).all()
     meta = batch.meta["admission"]
     assert meta["on_arm"] and meta["timestep_s"] == pytest.approx(1 / 240)
     assert meta["friction"] == pytest.approx(0.8) and meta["object_mass_kg"] == pytest.approx(0.1)
@@ -192,6 +195,16 @@ def test_collision_gate_refuses_the_table_and_self_penetration(gripper):
     assert reasons[2].startswith("self-penetration 1.20 mm > 1.0 mm")
     assert reasons[3].startswith("into the object 2.50 mm > 2.0 mm")
     np.testing.assert_array_equal(r["a_coll_table_mm"], [0.9, 1.5, 0.0, 0.0])
+
+
+def test_the_hand_path_gate_refuses_with_the_waypoint_named(gripper):
+    """With `gate_hand_path`, a hand deeper below the table than the limit anywhere on the arm
+    path fails A_IK (a limit below zero makes every path fail: the plumbing, not the geometry)."""
+    batch = _fates_batch(gripper).select(np.array([0]))
+    config = AdmissionConfig(gate_hand_path=True, max_table_penetration=-1.0)
+    admit_batch(gripper, AnalyticBox(), batch, load_simulator("sapien"), config=config)
+    assert batch.records["failed_stage"].tolist() == ["a_ik"]
+    assert "below the table at waypoint" in batch.records["ik_reason"][0]
 
 
 def test_funnel_rates_are_among_grounded_candidates():
