@@ -48,6 +48,7 @@ COVER_SAMPLE_SPACING = 0.0015
 """Spacing (m) of the surface samples the cover is fitted to and its error measured on (wider
 on large links, so that there are at most `COVER_SAMPLES`)."""
 COVER_SAMPLES = 3000
+"""Most surface samples per mesh for the cover (the fit's cost is samples x candidates)."""
 COVER_CANDIDATES = 6000
 """About this many interior lattice points are tried as sphere centres per mesh."""
 LARGEST_LINK = 0.5
