@@ -108,3 +108,18 @@ def test_drafts_name_fingers_and_place_keypoints_as_the_built_in_hands_do(name, 
     (tmp_path / "hand.yaml").write_text(text)
     config = load_hand_config(tmp_path / "hand.yaml")
     assert {"wrist", "thumb_tip", "index_tip"} <= set(config.keypoints)
+
+
+def test_draft_lists_the_pairs_that_overlap_at_the_open_preset(tmp_path):
+    """LEAP's published palm box holds its thumb's first links: the draft finds exactly the two
+    pairs that the built-in hand (and Menagerie's model) exclude."""
+    from sdx.hands import load_hand
+
+    urdf = load_hand("leap").config.urdf_path
+    assert main(["hands", "new", "leapdraft", "--urdf", str(urdf), "--out", str(tmp_path)]) == 0
+    text = (tmp_path / "leapdraft" / "sdx_hand_leapdraft" / "hand.yaml").read_text()
+    drafted = yaml.safe_load(text)["ignore_collisions"]
+    assert sorted(map(sorted, drafted)) == [
+        ["hand_base_link", "thumb_dip"],
+        ["hand_base_link", "thumb_pip"],
+    ]
