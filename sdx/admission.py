@@ -130,7 +130,7 @@ def _table_and_self_mm(
 ) -> tuple[np.ndarray, np.ndarray]:
     """(len(rows),) twice: the hand's deepest point below the object's support plane (NaN for an
     object without one) and its deepest self-penetration, at the grasp keyframe (mm)."""
-    from sdx.objects.support import primitive_heights, support_plane_of
+    from sdx.objects.support import depth_below, support_plane_of
 
     plane = support_plane_of(obj)
     table, own = [], []
@@ -142,8 +142,7 @@ def _table_and_self_mm(
             )
             below = torch.full((len(index),), float("nan"), dtype=torch.float64)
             if plane is not None:
-                heights = primitive_heights(hand, state, plane).double()
-                below = (-heights).clamp(min=0).amax(-1)
+                below = depth_below(hand, state, plane).double()
             table.append(below.numpy())
             own.append(hand.self_penetration(state).double().numpy())
     if not table:
@@ -160,6 +159,7 @@ def _hand_along_path(
     grasp_waypoint: int,
     open_joints: torch.Tensor,
     closed_joints: torch.Tensor,
+    chunk: int = 16,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The hand along its arm path (B, W, dof): at every waypoint, with the joints the simulator
     holds there (`open_joints` (B, dof) up to the grasp pose, `closed_joints` from it on; both
@@ -167,35 +167,37 @@ def _hand_along_path(
     overlap of its collision spheres with the arm's, the wrist link that carries it left out.
 
     Returns per candidate: table depth (m), the waypoint of it, arm overlap (m), the waypoint of it.
+    Candidates are measured `chunk` at a time (the sphere-pair table is chunk x S x K x K_arm).
     """
-    from sdx.objects.support import SupportPlane, primitive_heights
+    from sdx.objects.support import SupportPlane, depth_below
 
     batch, width, dof = joint_path.shape
     dtype = hand.dtype
     base = torch.as_tensor(scene.arm_base_pose(), dtype=arm.dtype)
+    mount = torch.as_tensor(tool_from_palm, dtype=arm.dtype)
+    table = SupportPlane(np.array([0.0, 0.0, 1.0]), float(scene.table_top))
+    carrier = arm.sphere_link_index == arm.links.index("ur5e_wrist_3_link")
+    arm_radii = arm.sphere_radii[~carrier].to(dtype)
     # The grasp waypoint twice: arriving open, then closed.
     steps = list(range(grasp_waypoint + 1)) + list(range(grasp_waypoint, width))
-    q = joint_path[:, steps].to(arm.dtype)  # (B, S, dof)
-    flat_q = q.reshape(-1, dof)
-    palm = base @ arm.forward_kinematics(flat_q) @ torch.as_tensor(tool_from_palm, dtype=arm.dtype)
     closed = torch.tensor([i > grasp_waypoint for i in range(len(steps))])
-    joints = torch.where(closed[None, :, None], closed_joints[:, None], open_joints[:, None])
-    state = hand.forward_kinematics(joints.reshape(-1, hand.dof).to(dtype), palm.to(dtype))
-    table = SupportPlane(np.array([0.0, 0.0, 1.0]), float(scene.table_top))
-    below = (-primitive_heights(hand, state, table)).amax(-1).clamp(min=0).reshape(batch, -1)
-    carrier = arm.sphere_link_index == arm.links.index("ur5e_wrist_3_link")
-    arm_centres = arm.sphere_world(flat_q, base)[:, ~carrier].to(dtype)
-    arm_radii = arm.sphere_radii[~carrier].to(dtype)
-    overlap = (
-        (
-            hand.sphere_radii[None, :, None]
-            + arm_radii[None, None, :]
-            - torch.cdist(state.sphere_centers, arm_centres)
+    below, overlap = [], []
+    for start in range(0, batch, chunk):
+        q = joint_path[start : start + chunk, steps].to(arm.dtype)  # (b, S, dof)
+        flat_q = q.reshape(-1, dof)
+        palm = base @ arm.forward_kinematics(flat_q) @ mount
+        joints = torch.where(
+            closed[None, :, None],
+            closed_joints[start : start + chunk, None],
+            open_joints[start : start + chunk, None],
         )
-        .amax((-1, -2))
-        .clamp(min=0)
-        .reshape(batch, -1)
-    )
+        state = hand.forward_kinematics(joints.reshape(-1, hand.dof).to(dtype), palm.to(dtype))
+        below.append(depth_below(hand, state, table).reshape(len(q), -1))
+        arm_centres = arm.sphere_world(flat_q, base)[:, ~carrier].to(dtype)
+        gap = torch.cdist(state.sphere_centers, arm_centres)
+        depth = hand.sphere_radii[None, :, None] + arm_radii[None, None, :] - gap
+        overlap.append(depth.amax((-1, -2)).clamp(min=0).reshape(len(q), -1))
+    below, overlap = torch.cat(below), torch.cat(overlap)
     where = torch.tensor(steps)
     table_depth, table_at = below.max(-1)
     arm_depth, arm_at = overlap.max(-1)

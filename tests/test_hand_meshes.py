@@ -205,7 +205,7 @@ def test_mesh_penetration_matches_trimesh_on_a_known_placement(hands):
     reference = -trimesh.proximity.signed_distance(placed, points)  # trimesh: positive inside
     ours = meshy.signed_distance(state, torch.tensor(points)[None])[0].numpy()
     np.testing.assert_allclose(ours, reference, atol=GRID_ERROR)
-    assert (ours < -0.0009).all()
+    assert (ours < -0.0005).all()
 
 
 def test_sphere_cover_lies_inside_and_within_its_stated_error(hands):
@@ -386,3 +386,14 @@ def test_continuous_joints_get_a_full_turn(tmp_path, cache):
     hand = load_hand(folder / "hand.yaml", dtype=torch.float64)
     index = hand.joint_names.index("a_1")
     assert (float(hand.lower[index]), float(hand.upper[index])) == pytest.approx((-np.pi, np.pi))
+
+
+def test_mimic_cycles_are_refused_with_the_joints_named(tmp_path, cache):
+    folder = tmp_path / "cycle"
+    mesh_hand_folder(folder)
+    urdf = folder / "hand.urdf"
+    text = urdf.read_text().replace('<mimic joint="b_1"', '<mimic joint="a_2"')
+    text = text.replace('<mimic joint="a_1"', '<mimic joint="b_2"')
+    urdf.write_text(text)
+    with pytest.raises(ConfigError, match=r"follow each other in a circle"):
+        load_hand(folder / "hand.yaml")

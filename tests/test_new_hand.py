@@ -88,7 +88,7 @@ def test_new_hand_from_a_urdf_drafts_its_fingers(tmp_path, tiny_hand, capsys):
     assert main(["hands", "check", str(tmp_path / "copy" / "sdx_hand_copy" / "hand.yaml")]) == 0
 
 
-@pytest.mark.parametrize("name", ["allegro", "leap", "shadow", "xhand"])
+@pytest.mark.parametrize("name", ["allegro", "barrett", "leap", "robotiq3f", "shadow", "xhand"])
 def test_drafts_name_fingers_and_place_keypoints_as_the_built_in_hands_do(name, tmp_path):
     """From a built-in hand's URDF alone, the draft finds its thumb (the finger off the row of
     knuckles) and names the others from the thumb's side, as the built-in hand.yaml does; the

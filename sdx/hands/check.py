@@ -20,7 +20,8 @@ CONTACT_SURFACE_TOLERANCE = 1e-3
 """m: a contact candidate must lie this close to its link's collision surface."""
 RANDOM_CONFIGURATIONS = 256
 FK_TOLERANCE = 1e-6
-"""m: link origins from sdx's forward kinematics must match yourdfpy's this closely."""
+"""Largest difference allowed between an entry of a link pose (4 x 4: rotation and metres) from
+sdx's forward kinematics and yourdfpy's."""
 FK_CONFIGURATIONS = 8
 
 
@@ -76,7 +77,10 @@ def check_hand(name_or_path: str, seed: int = 0) -> HandReport:
     _check_coupling_range(hand, report, seed)
     _check_contacts(hand, report)
     _check_fk_finite(hand, report, seed)
-    _check_fk_reference(hand, report, seed)
+    try:
+        _check_fk_reference(hand, report, seed)
+    except Exception as error:  # yourdfpy's own reading failed: say so, keep the report
+        report.add("FK against yourdfpy", False, f"yourdfpy could not read the URDF ({error})")
     _check_collision_model(hand, report)
     _check_self_collision(hand, report)
     return report
@@ -194,15 +198,20 @@ def _check_fk_finite(hand, report: HandReport, seed: int) -> None:
 def _check_fk_reference(hand, report: HandReport, seed: int) -> None:
     """sdx's forward kinematics against yourdfpy's, an independent URDF reader.
 
-    yourdfpy is given every joint's value, the URDF's <mimic> elements removed: it resolves a
-    mimic of a mimic as 0 + offset, and sdx reads mimics as couplings (checked above)."""
+    This checks the joint origins and axes: yourdfpy is given every joint's value (sdx's, the
+    couplings applied) with the URDF's <mimic> elements removed, since yourdfpy resolves a
+    mimic of a mimic as 0 + offset. That sdx reads each mimic as its coupling is tested apart."""
     import io
-    import re
+    from xml.etree import ElementTree
 
     import numpy as np
     import yourdfpy
 
-    text = re.sub(r"<mimic\b[^>]*/>", "", hand.config.urdf.text)
+    robot = ElementTree.fromstring(hand.config.urdf.text.encode())
+    for joint in robot.iter("joint"):
+        for mimic in joint.findall("mimic"):
+            joint.remove(mimic)
+    text = ElementTree.tostring(robot, encoding="unicode")
     urdf = yourdfpy.URDF.load(
         io.BytesIO(text.encode()),
         build_scene_graph=True,
@@ -244,13 +253,16 @@ def _check_collision_model(hand, report: HandReport) -> None:
         f"{len(hand.sphere_radii)} collision spheres"
     )
     if meshes:
-        errors = {p.link: 1000 * mesh_geometry(p.mesh).cover_error for p in meshes}
+        errors: dict[str, float] = {}
+        for p in meshes:
+            error = 1000 * mesh_geometry(p.mesh).cover_error
+            errors[p.link] = max(errors.get(p.link, 0.0), error)
         link = max(errors, key=errors.get)
         detail += (
             f"; {len(meshes)} meshes (convex hulls), sphere-cover error {max(errors.values()):.2f} mm "
             f"(worst on {link}; target {1000 * COVER_TOLERANCE:.1f} mm)"
         )
-        if max(errors.values()) > 2.0:
+        if max(errors.values()) > 1000 * COVER_TOLERANCE + 1e-6:
             detail += "; beyond the cover, the exact hull keeps the optimisers seeing the link"
     report.add("collision model", True, detail)
 

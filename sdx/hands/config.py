@@ -327,7 +327,14 @@ def load_hand_config(path: str | Path, overrides: dict[str, Any] | None = None) 
     for joint, (source, multiplier, offset) in mimic.items():
         if joint in declared:
             continue
+        seen = [joint]
         while source in mimic and source not in declared:
+            if source in seen:
+                raise ConfigError(
+                    f"{urdf.path}: the <mimic> elements of joints {seen} follow each other in a "
+                    "circle; make one of them mimic a joint that moves on its own."
+                )
+            seen.append(source)
             inner, inner_multiplier, inner_offset = mimic[source]
             source, multiplier, offset = (
                 inner,

@@ -105,20 +105,17 @@ def resolve_mesh_path(urdf_path: Path, filename: str, package_root: Path | None)
     """The file a URDF mesh filename names, or None.
 
     Relative names are relative to the URDF's folder; `file://` is stripped; `package://PKG/rest`
-    is looked for as `ROOT/PKG/rest` and `ROOT/rest` under `package_root` and under every folder
-    above the URDF, and as `A/rest` for a folder A above the URDF named PKG.
+    is looked for first as `package_root/PKG/rest` and `package_root/rest`, then, from the URDF's
+    folder up, as `A/rest` for a folder A named PKG and as `A/PKG/rest`.
     """
     name = filename.removeprefix("file://")
     if not name.startswith("package://"):
         path = Path(name) if Path(name).is_absolute() else urdf_path.parent / name
         return path.resolve() if path.is_file() else None
     package, _, rest = name.removeprefix("package://").partition("/")
-    ancestors = list(urdf_path.resolve().parents)
-    tries = []
-    for root in ([package_root] if package_root else []) + ancestors:
-        tries += [root / package / rest, root / rest]
-        if root.name == package:
-            tries.insert(0, root / rest)
+    tries = [package_root / package / rest, package_root / rest] if package_root else []
+    for root in urdf_path.resolve().parents:
+        tries += ([root / rest] if root.name == package else []) + [root / package / rest]
     return next((p.resolve() for p in tries if p.is_file()), None)
 
 
@@ -163,7 +160,7 @@ def load_link_mesh(
             "fix the <mesh> scale so the mesh is in metres."
         )
     hull = trimesh.Trimesh(vertices, np.asarray(loaded.faces)).convex_hull
-    if hull.volume <= 0:
+    if hull.volume <= SMALLEST_LINK**3:
         raise ConfigError(f"{where}: mesh {path} is flat (no volume); give the link a solid mesh.")
     return LinkMesh(
         filename=filename,
@@ -264,7 +261,9 @@ def fit_spheres(
     if len(centres) == 0:  # thinner than the lattice: one sphere at the centre of mass
         centres = mesh.trimesh.center_mass[None]
         radii = np.maximum(-exact.query(centres)[0], 1e-4)
-    gap = np.linalg.norm(samples[:, None] - centres[None], axis=-1) - radii[None]  # (S, C)
+    from scipy.spatial.distance import cdist
+
+    gap = (cdist(samples, centres) - radii[None]).astype(np.float32)  # (S, C)
     covers = gap <= tolerance
     uncovered = np.ones(len(samples), dtype=bool)
     chosen: list[int] = []
@@ -287,7 +286,10 @@ def _build(mesh: LinkMesh) -> MeshGeometry:
     return MeshGeometry(grid, centres, radii, error)
 
 
-@functools.lru_cache(maxsize=256)
+_GEOMETRY: dict[str, MeshGeometry] = {}
+"""Built or read geometry by `LinkMesh.key`, for this process."""
+
+
 def _geometry_for_key(key: str, mesh: LinkMesh) -> MeshGeometry:
     from sdx.objects.cache import entry_path, read_entry, write_entry
 
@@ -322,7 +324,9 @@ def _geometry_for_key(key: str, mesh: LinkMesh) -> MeshGeometry:
 
 def mesh_geometry(mesh: LinkMesh) -> MeshGeometry:
     """The grid SDF and sphere cover of `mesh`, from the cache (`$SDX_CACHE`) or built (1-3 s)."""
-    return _geometry_for_key(mesh.key, mesh)
+    if mesh.key not in _GEOMETRY:
+        _GEOMETRY[mesh.key] = _geometry_for_key(mesh.key, mesh)
+    return _GEOMETRY[mesh.key]
 
 
 def mesh_distance(mesh: LinkMesh, points: np.ndarray) -> np.ndarray:

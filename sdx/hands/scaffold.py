@@ -141,19 +141,28 @@ def _fingers_from_tree(urdf) -> list[list[str]]:
 
 def _name_fingers(bases: np.ndarray, tips: np.ndarray) -> list[str]:
     """Human finger names for chains whose bases (first links with geometry) and tips lie at
-    `bases` and `tips` (n, 3), palm frame, open hand. With three or more, the thumb is the chain
-    without which the other bases lie closest to a line (a row of knuckles); the others are
-    named index, middle, ... from the end of the row whose tip is nearer the thumb's tip. With
-    one or two, tree order."""
+    `bases` and `tips` (n, 3), palm frame, open hand. With four or five, the thumb is the chain
+    without which the other bases lie closest to a line (a row of knuckles); with three, the one
+    whose tip lies farthest from the line through the other two (it opposes them); the others
+    are named index, middle, ... from the end of the row whose tip is nearer the thumb's tip.
+    With one or two, tree order."""
     count = len(bases)
     if count < 3:
         return list(HUMAN_FINGERS[:count])
 
-    def row_residual(i: int) -> float:
+    def off_row(i: int) -> float:
+        """How far the others are from a line without base i. With three fingers two bases
+        always make a line (and a gripper's knuckles may all lie on one): then minus how far
+        tip i is from the line through the other two tips."""
+        if count == 3:
+            others = np.delete(tips, i, axis=0)
+            direction = (others[1] - others[0]) / (np.linalg.norm(others[1] - others[0]) or 1.0)
+            offset = tips[i] - others[0]
+            return -float(np.linalg.norm(offset - (offset @ direction) * direction))
         others = np.delete(bases, i, axis=0)
         return float(np.linalg.svd(others - others.mean(0), compute_uv=False)[1:].sum())
 
-    thumb = min(range(count), key=row_residual)
+    thumb = min(range(count), key=off_row)
     rest = [i for i in range(count) if i != thumb]
     centre = bases[rest].mean(0)
     direction = np.linalg.svd(bases[rest] - centre)[2][0]
@@ -318,6 +327,8 @@ def _palm_link(urdf) -> str:
         return path[::-1]
 
     paths = [ancestry(chain[-1]) for chain in _fingers_from_tree(urdf)]
+    if len(paths) < 2:  # one finger: nothing branches
+        return urdf.root
     palm = urdf.root
     for links in zip(*paths, strict=False):
         if len(set(links)) > 1:
@@ -368,6 +379,7 @@ def _copy_urdf(urdf_path: Path, package: Path, package_root: Path | None) -> int
     text = urdf_path.read_text()
     names = dict.fromkeys(re.findall(r"<mesh\b[^>]*\bfilename\s*=\s*[\"']([^\"']+)[\"']", text))
     taken: set[Path] = set()
+    renamed: dict[str, str] = {}
     for filename in names:
         source = resolve_mesh_path(urdf_path, filename, package_root)
         if source is None:  # read_urdf has refused missing meshes already
@@ -384,10 +396,12 @@ def _copy_urdf(urdf_path: Path, package: Path, package_root: Path | None) -> int
         taken.add(target)
         (package / target).parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(source, package / target)
-        new_name = target.as_posix()
-        if new_name != filename:
-            pattern = r"(filename\s*=\s*[\"'])" + re.escape(filename) + r"([\"'])"
-            text = re.sub(pattern, lambda m: m.group(1) + new_name + m.group(2), text)  # noqa: B023
+        renamed[filename] = target.as_posix()
+    # One pass, so that a new name equal to another mesh's old name is not renamed again.
+    pattern = r"(filename\s*=\s*[\"'])([^\"']+)([\"'])"
+    text = re.sub(
+        pattern, lambda m: m.group(1) + renamed.get(m.group(2), m.group(2)) + m.group(3), text
+    )
     (package / urdf_path.name).write_text(text)
     return len(taken)
 

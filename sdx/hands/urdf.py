@@ -103,11 +103,14 @@ def _size(path: Path, link: str, geometry) -> tuple[str, tuple[float, ...]]:
 
 def mesh_scale(path: Path, link: str, mesh) -> tuple[float, float, float]:
     """The (x, y, z) scale of a yourdfpy <mesh> (1 when it has none)."""
-    scale = np.broadcast_to(np.asarray(1.0 if mesh.scale is None else mesh.scale, float), (3,))
+    try:
+        scale = np.broadcast_to(np.asarray(1.0 if mesh.scale is None else mesh.scale, float), (3,))
+    except ValueError:
+        scale = np.full(3, np.nan)
     if not (np.isfinite(scale).all() and (scale > 0).all()):
         raise ConfigError(
-            f"{path}: link {link!r} has mesh {mesh.filename!r} with scale {list(scale)}; "
-            "scales must be positive numbers."
+            f"{path}: link {link!r} has mesh {mesh.filename!r} with scale {mesh.scale!r}; "
+            "give one or three positive numbers."
         )
     return tuple(float(v) for v in scale)
 

@@ -65,7 +65,7 @@ from sdx.metrics.wrenches import (
     DEFAULT_NUM_EDGES,
     grasp_contacts,
 )
-from sdx.objects.support import primitive_heights, support_plane_of
+from sdx.objects.support import depth_below, support_plane_of
 
 
 @dataclass(frozen=True)
@@ -156,9 +156,8 @@ def evaluate_grasps(
         records["self_penetration_mm"] = 1000.0 * torch.cat(self_depth).double().numpy()
         plane = support_plane_of(obj)
         if plane is not None:
-            # (B, P) exact lowest-point heights; a zero column keeps a hand without primitives at 0.
-            below = torch.nn.functional.pad(-primitive_heights(hand, state, plane).double(), (0, 1))
-            records["table_penetration_mm"] = 1000.0 * below.amax(-1).numpy()
+            below = depth_below(hand, state, plane).double()
+            records["table_penetration_mm"] = 1000.0 * below.numpy()
 
         # Contacts.
         contact_points = state.contact_points

@@ -264,6 +264,14 @@ def primitive_heights(hand, state, plane: SupportPlane) -> torch.Tensor:
     return torch.cat(columns, dim=-1)
 
 
+def depth_below(hand, state, plane: SupportPlane):
+    """(B,) how far (m, >= 0) the hand's collision shapes reach below the plane: the deepest of
+    `primitive_heights`, 0 where all are above (and for a hand without primitives)."""
+    import torch
+
+    return torch.nn.functional.pad(-primitive_heights(hand, state, plane), (0, 1)).amax(-1)
+
+
 def support_record(obj: Any) -> dict | None:
     """JSON-able record of how `obj` rests (`RestingPose.record`), None for an object without a
     table; batch meta and `sdx objects show` carry it."""

@@ -22,5 +22,6 @@ vendor = HandSpec(
         "name": "allegro_vendor",
         "urdf": {"package": "mani_skill", "path": "assets/robots/allegro/allegro_hand_right.urdf"},
         "description": "Allegro Hand v4 (right), the vendor's collision model (boxes, mesh tips)",
+        "mass": 0.9735,  # the vendor URDF's link masses, summed (sdx's own model: 0.9548)
     },
 )
