@@ -55,7 +55,7 @@ LARGEST_LINK = 0.5
 """A link mesh wider than this (m) is taken to be in the wrong units."""
 SMALLEST_LINK = 0.0005
 """A link mesh narrower than this (m) in every direction is taken to be in the wrong units."""
-_CACHE_VERSION = 1
+_CACHE_VERSION = 2
 
 
 @dataclass(frozen=True, eq=False)
