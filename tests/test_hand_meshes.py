@@ -155,10 +155,26 @@ def random_state(hand, seed: int):
 
 
 def test_mimic_joints_are_couplings(hands, tmp_path):
+    import yourdfpy
+
     meshy, _ = hands
     assert (meshy.dof, meshy.actuated_dof) == (4, 2)
     rule = meshy.config.coupling["a_2"]
     assert rule.ratio == {"a_1": 0.8} and rule.offset == pytest.approx(0.05)
+    # Against yourdfpy's own mimic handling, given only the actuated joints.
+    reference = yourdfpy.URDF.load(
+        str(meshy.config.urdf_path),
+        load_meshes=False,
+        build_collision_scene_graph=False,
+        load_collision_meshes=False,
+    )
+    actuated = torch.tensor([[0.7, 0.3]], dtype=torch.float64)
+    state = meshy.forward_kinematics(meshy.joints_from_actuated(actuated))
+    reference.update_cfg(dict(zip(meshy.actuated_names, actuated[0].tolist(), strict=True)))
+    for link in ("a_distal", "b_distal"):
+        np.testing.assert_allclose(
+            state.link_poses[link][0].numpy(), reference.get_transform(link, "palm"), atol=1e-9
+        )
     # A mimic of a mimic follows the first joint: b_2 = 0.8 a_2 + 0.05 = 0.64 a_1 + 0.09.
     folder = tmp_path / "chained"
     mesh_hand_folder(folder)
