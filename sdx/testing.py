@@ -69,14 +69,9 @@ def assert_sapien_drives_reach_presets(
         f"URDF mass {mass:.4f} kg, hand.yaml {hand.config.mass} kg"
     )
     # The pairs hand.yaml declares overlapping by design are filtered, as sdx's simulators do.
-    from sdx.simulation.collision import exclusion_bits
+    from sdx.simulation.collision import add_sapien_exclusion_bits, exclusion_bits
 
-    bits = exclusion_bits(hand.config.ignore_collisions)
-    for link in robot.get_links():
-        for shape in link.get_collision_shapes() if link.get_name() in bits else ():
-            groups = shape.get_collision_groups()
-            groups[2] |= bits[link.get_name()]
-            shape.set_collision_groups(groups)
+    add_sapien_exclusion_bits(robot.get_links(), exclusion_bits(hand.config.ignore_collisions))
     joints = robot.get_active_joints()
     for preset in ("open", "closed"):
         q = hand.joints_from_actuated(hand.preset(preset)[None])[0]

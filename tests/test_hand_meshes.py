@@ -111,6 +111,17 @@ def mesh_hand_folder(folder, name: str = "meshy"):
     return folder / "hand.yaml"
 
 
+def edited_hand_folder(folder, *replacements: tuple[str, str]):
+    """`mesh_hand_folder` with each (old, new) text replacement made in its URDF; the hand.yaml."""
+    hand_yaml = mesh_hand_folder(folder)
+    urdf = folder / "hand.urdf"
+    text = urdf.read_text()
+    for old, new in replacements:
+        text = text.replace(old, new)
+    urdf.write_text(text)
+    return hand_yaml
+
+
 @pytest.fixture(scope="module")
 def cache(tmp_path_factory):
     with pytest.MonkeyPatch.context() as patch:
@@ -176,14 +187,13 @@ def test_mimic_joints_are_couplings(hands, tmp_path):
             state.link_poses[link][0].numpy(), reference.get_transform(link, "palm"), atol=1e-9
         )
     # A mimic of a mimic follows the first joint: b_2 = 0.8 a_2 + 0.05 = 0.64 a_1 + 0.09.
-    folder = tmp_path / "chained"
-    mesh_hand_folder(folder)
-    urdf = folder / "hand.urdf"
-    urdf.write_text(urdf.read_text().replace('<mimic joint="b_1"', '<mimic joint="a_2"'))
-    chained = load_hand(folder / "hand.yaml", dtype=torch.float64)
+    hand_yaml = edited_hand_folder(
+        tmp_path / "chained", ('<mimic joint="b_1"', '<mimic joint="a_2"')
+    )
+    chained = load_hand(hand_yaml, dtype=torch.float64)
     rule = chained.config.coupling["b_2"]
     assert rule.ratio == {"a_1": pytest.approx(0.64)} and rule.offset == pytest.approx(0.09)
-    report = check_hand(str(folder / "hand.yaml"))
+    report = check_hand(str(hand_yaml))
     assert next(c for c in report.results if c.name == "FK against yourdfpy").passed
 
 
@@ -392,24 +402,20 @@ def test_new_hand_from_a_mesh_urdf_copies_its_meshes_and_synthesises(tmp_path, c
 
 
 def test_continuous_joints_get_a_full_turn(tmp_path, cache):
-    folder = tmp_path / "continuous"
-    mesh_hand_folder(folder)
-    urdf = folder / "hand.urdf"
-    text = urdf.read_text().replace(
-        '<joint name="a_1" type="revolute">', '<joint name="a_1" type="continuous">'
+    hand_yaml = edited_hand_folder(
+        tmp_path / "continuous",
+        ('<joint name="a_1" type="revolute">', '<joint name="a_1" type="continuous">'),
     )
-    urdf.write_text(text)
-    hand = load_hand(folder / "hand.yaml", dtype=torch.float64)
+    hand = load_hand(hand_yaml, dtype=torch.float64)
     index = hand.joint_names.index("a_1")
     assert (float(hand.lower[index]), float(hand.upper[index])) == pytest.approx((-np.pi, np.pi))
 
 
 def test_mimic_cycles_are_refused_with_the_joints_named(tmp_path, cache):
-    folder = tmp_path / "cycle"
-    mesh_hand_folder(folder)
-    urdf = folder / "hand.urdf"
-    text = urdf.read_text().replace('<mimic joint="b_1"', '<mimic joint="a_2"')
-    text = text.replace('<mimic joint="a_1"', '<mimic joint="b_2"')
-    urdf.write_text(text)
+    hand_yaml = edited_hand_folder(
+        tmp_path / "cycle",
+        ('<mimic joint="b_1"', '<mimic joint="a_2"'),
+        ('<mimic joint="a_1"', '<mimic joint="b_2"'),
+    )
     with pytest.raises(ConfigError, match=r"follow each other in a circle"):
-        load_hand(folder / "hand.yaml")
+        load_hand(hand_yaml)

@@ -10,7 +10,9 @@ trimesh reads), applies the URDF's `scale`, and builds, once per mesh and cached
 - a sphere cover fitted to the mesh (`fit_spheres`): spheres inscribed in the mesh, centred on
   an interior lattice and grown to the surface, chosen greedily until every surface sample lies
   within `COVER_TOLERANCE` of a sphere (at most `COVER_MAX_SPHERES`); the largest distance left
-  is the cover's stated error.
+  is the cover's stated error;
+- the even surface samples the hand model takes of it, at each spacing asked for (their
+  farthest-point thinning was most of a mesh hand's load time).
 
 The shape sdx uses is each collision mesh's convex hull. That is what the simulators that judge
 the grasps collide with (PhysX cannot simulate a moving triangle mesh, MuJoCo collides with the
@@ -27,8 +29,10 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import trimesh
@@ -55,7 +59,7 @@ LARGEST_LINK = 0.5
 """A link mesh wider than this (m) is taken to be in the wrong units."""
 SMALLEST_LINK = 0.0005
 """A link mesh narrower than this (m) in every direction is taken to be in the wrong units."""
-_CACHE_VERSION = 2
+_CACHE_VERSION = 3
 
 
 @dataclass(frozen=True, eq=False)
@@ -217,12 +221,25 @@ def mesh_surface(
     `clearance` (m), none closer than that to a sharp edge (where the normal is undefined)."""
     from sdx.objects.sampling import sample_surface_even
 
-    count = int(np.clip(np.ceil(mesh.trimesh.area / spacing**2), 8, 20000))
-    points, normals = sample_surface_even(mesh.trimesh, count, seed=0)
-    if clearance > 0:
-        keep = _distance_to_segments(points, sharp_edges(mesh)) >= clearance
-        points, normals = points[keep], normals[keep]
-    return points, normals
+    def build() -> dict[str, np.ndarray]:
+        count = int(np.clip(np.ceil(mesh.trimesh.area / spacing**2), 8, 20000))
+        points, normals = sample_surface_even(mesh.trimesh, count, seed=0)
+        if clearance > 0:
+            keep = _distance_to_segments(points, sharp_edges(mesh)) >= clearance
+            points, normals = points[keep], normals[keep]
+        return {"points": points, "normals": normals}
+
+    # Sampling is most of a mesh hand's load time (the farthest-point thinning), so it is
+    # stored like the geometry: a hand loads three spacings of every mesh.
+    key = hashlib.sha256(f"{mesh.key} {spacing!r} {clearance!r}".encode()).hexdigest()
+    samples = _stored(
+        "hand-mesh-samples",
+        key,
+        build,
+        lambda arrays: (np.asarray(arrays["points"]), np.asarray(arrays["normals"])),
+        {"mesh": str(mesh.path), "spacing": spacing, "clearance": clearance},
+    )
+    return samples[0].copy(), samples[1].copy()
 
 
 def mesh_edge_points(mesh: LinkMesh, spacing: float) -> np.ndarray:
@@ -278,55 +295,66 @@ def fit_spheres(
     return centres[chosen], radii[chosen], error
 
 
-def _build(mesh: LinkMesh) -> MeshGeometry:
-    from sdx.objects.sdf_grid import build_sdf_grid
-
-    grid = build_sdf_grid(mesh.trimesh, MESH_SDF)
-    centres, radii, error = fit_spheres(mesh)
-    return MeshGeometry(grid, centres, radii, error)
+_STORED: dict[tuple[str, str], Any] = {}
+"""What `_stored` returned, by (kind, key), for this process."""
 
 
-_GEOMETRY: dict[str, MeshGeometry] = {}
-"""Built or read geometry by `LinkMesh.key`, for this process."""
-
-
-def _geometry_for_key(key: str, mesh: LinkMesh) -> MeshGeometry:
+def _stored(
+    kind: str, key: str, build: Callable[[], dict[str, np.ndarray]], parse: Callable, meta: dict
+):
+    """`parse(arrays)` of one cache entry: from this process, else from the disk cache
+    (`$SDX_CACHE`), else built, stored and parsed as a later read would be. An entry that does
+    not parse is rebuilt."""
     from sdx.objects.cache import entry_path, read_entry, write_entry
 
-    path = entry_path("hand-mesh", key)
-    hit = read_entry(path)
-    if hit is not None:
-        arrays, meta = hit
-        try:
-            return MeshGeometry(
-                SDFGrid.from_arrays(arrays),
-                arrays["sphere_centres"],
-                arrays["sphere_radii"],
-                float(meta["cover_error"]),
-            )
-        except (KeyError, ValueError):
-            pass
-    geometry = _build(mesh)
-    arrays = geometry.grid.to_arrays()
-    arrays.update(sphere_centres=geometry.sphere_centres, sphere_radii=geometry.sphere_radii)
-    try:
-        write_entry(path, arrays, {"cover_error": geometry.cover_error, "mesh": str(mesh.path)})
-    except OSError:
-        pass  # a read-only cache only costs the rebuild next time
-    # What is returned is what a later read gives (the stored grid rounds its gradients).
+    if (kind, key) not in _STORED:
+        path = entry_path(kind, key)
+        hit = read_entry(path)
+        value = None
+        if hit is not None:
+            try:
+                value = parse(hit[0])
+            except (KeyError, ValueError):
+                value = None
+        if value is None:
+            arrays = build()
+            try:
+                write_entry(path, arrays, meta)
+            except OSError:
+                pass  # a read-only cache only costs the rebuild next time
+            value = parse(arrays)
+        _STORED[(kind, key)] = value
+    return _STORED[(kind, key)]
+
+
+def _build_geometry(mesh: LinkMesh) -> dict[str, np.ndarray]:
+    from sdx.objects.sdf_grid import build_sdf_grid
+
+    centres, radii, error = fit_spheres(mesh)
+    arrays = build_sdf_grid(mesh.trimesh, MESH_SDF).to_arrays()
+    arrays.update(sphere_centres=centres, sphere_radii=radii, cover_error=np.array(error))
+    return arrays
+
+
+def _parse_geometry(arrays: dict[str, np.ndarray]) -> MeshGeometry:
+    # From the stored arrays also when just built: the store rounds the grid's gradients.
     return MeshGeometry(
         SDFGrid.from_arrays(arrays),
-        geometry.sphere_centres,
-        geometry.sphere_radii,
-        geometry.cover_error,
+        np.asarray(arrays["sphere_centres"]),
+        np.asarray(arrays["sphere_radii"]),
+        float(arrays["cover_error"]),
     )
 
 
 def mesh_geometry(mesh: LinkMesh) -> MeshGeometry:
     """The grid SDF and sphere cover of `mesh`, from the cache (`$SDX_CACHE`) or built (1-3 s)."""
-    if mesh.key not in _GEOMETRY:
-        _GEOMETRY[mesh.key] = _geometry_for_key(mesh.key, mesh)
-    return _GEOMETRY[mesh.key]
+    return _stored(
+        "hand-mesh",
+        mesh.key,
+        lambda: _build_geometry(mesh),
+        _parse_geometry,
+        {"mesh": str(mesh.path)},
+    )
 
 
 def mesh_distance(mesh: LinkMesh, points: np.ndarray) -> np.ndarray:

@@ -76,3 +76,15 @@ def exclusion_bits(
                 uncovered.discard(frozenset((a, b)))
         bit += 1
     return masks
+
+
+def add_sapien_exclusion_bits(links, masks: dict[str, int]) -> None:
+    """OR each SAPIEN link's mask from `masks` (by link name; `exclusion_bits`) into collision
+    group 2 of all its shapes, so that links sharing a bit never collide. `links`: SAPIEN
+    articulation links (anything with `get_name()` and `get_collision_shapes()`)."""
+    for link in links:
+        bits = masks.get(link.get_name(), 0)
+        for shape in link.get_collision_shapes() if bits else ():
+            groups = shape.get_collision_groups()
+            groups[2] |= bits
+            shape.set_collision_groups(groups)

@@ -31,7 +31,7 @@ from scipy.spatial import ConvexHull
 
 from sdx.arm.model import UR5E_URDF
 from sdx.arm.scene import TableScene
-from sdx.simulation.collision import exclusion_bits
+from sdx.simulation.collision import add_sapien_exclusion_bits, exclusion_bits
 from sdx.simulation.phases import PHASES, PhaseSchedule, lift_plan
 from sdx.simulation.protocol import check_protocol
 from sdx.simulation.types import ArmPlan, GraspKeyframes, SimHand, SimObject, SimResult, Trajectory
@@ -167,12 +167,7 @@ class _Scene:
                 for shape in link.get_collision_shapes():
                     shape.set_physical_material(hand_material)
                     shape.set_contact_offset(sim.hand_contact_offset)
-            for link in articulation.get_links():
-                bits = exclusion.get(link.get_name(), 0)
-                for shape in link.get_collision_shapes() if bits else ():
-                    groups = shape.get_collision_groups()
-                    groups[2] |= bits
-                    shape.set_collision_groups(groups)
+            add_sapien_exclusion_bits(articulation.get_links(), exclusion)
             if arm is not None:
                 # The arm's own links and the hand's palm are bolted together; collisions among them
                 # (e.g. the palm box inside the wrist_3 housing) are a modelling artefact, and arm
@@ -182,12 +177,7 @@ class _Scene:
                     for link in articulation.get_links()
                     if link.get_name().startswith("ur5e_")
                 }
-                for link in articulation.get_links():
-                    if link.get_name() in rigid:
-                        for shape in link.get_collision_shapes():
-                            groups = shape.get_collision_groups()
-                            groups[2] |= 1
-                            shape.set_collision_groups(groups)
+                add_sapien_exclusion_bits(articulation.get_links(), dict.fromkeys(rigid, 1))
             articulation.set_sleep_threshold(0.0)
             articulation.set_solver_position_iterations(iterations)
             # Loaded articulations sit at the world origin, inside slot 0: move each to its own slot.
