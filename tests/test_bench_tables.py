@@ -115,7 +115,8 @@ def test_every_format_carries_the_same_cells(tmp_path):
     assert rows[0] == table.headers
     parsed = json.loads((tmp_path / "ablation.json").read_text())
     cells = ["1.00", "50.0% [9–91]", "100.0% [34–100]", "2.50"]
-    assert parsed["rows"][1][1:5] == cells
+    row = next(r for r in parsed["rows"] if r[0] == "Optimization-only")
+    assert row[1:5] == cells
     assert f"| Optimization-only | {' | '.join(cells)} |" in (tmp_path / "ablation.md").read_text()
     tex = (tmp_path / "ablation.tex").read_text()
     assert "\\begin{tabular}" in tex and "50.0\\% [9–91]" in tex

@@ -8,13 +8,14 @@ pre-grasp that grounding (or any other refiner) then completes.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import torch
 
 from sdx.errors import UserError
 from sdx.generation.components import batches_objects
+from sdx.generation.geort import GeoRTConfig
 from sdx.generation.seeds import MAX_UPWARD, TABLE_CLEARANCE, Seeds, draw_until_clear_many
 
 
@@ -31,6 +32,11 @@ class HumanPriorSeedConfig:
     max_upward: float = MAX_UPWARD
     """Largest upward component of a seed's approach direction along the table normal
     (sin 30°); steeper approaches come from below the table and are redrawn."""
+    joint_map: str = "flexion"
+    """The retargeting map g_ψ: "flexion" (sdx's) or "geort" (GeoRT's learned map, trained once
+    per hand; `sdx.generation.geort`)."""
+    geort: GeoRTConfig = field(default_factory=GeoRTConfig)
+    """Training settings of the "geort" map, recorded with every run."""
     table_backoff: float = 0.1
     """Furthest (m) a seed that reaches into the table, approaching downward, is moved back along
     its approach to clear it (`back_off_from_table`); 0: such seeds are redrawn instead."""
@@ -91,7 +97,7 @@ def human_prior_seeds_many(
             torch.cat(wrists),
             None if any(a is None for a in angles) else torch.cat(angles),
             human,
-            RetargetConfig(steps=retarget_steps),
+            RetargetConfig(steps=retarget_steps, joint_map=config.joint_map, geort=config.geort),
         )
         bounds = np.cumsum([0] + [count for _, _, count in requests])
         return [seeds.rows(slice(a, b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]

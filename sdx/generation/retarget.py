@@ -7,23 +7,31 @@ For each human seed, wrist pose T and actuated joints θ of the robot solve (bat
 (SynManDex's least-squares solve with GeoRT-style terms; docs/human-prior.md). x̄ᴴ are the
 human keypoints scaled about the human wrist to the robot hand's size; xᴿ the robot keypoints
 the hand.yaml maps; L_dir the misalignment of each finger's wrist-to-tip direction; L_pinch
-keeps thumb–finger distances the human pinches (< 3 cm) at the human's distance; g_ψ(Xᴴ) maps
-each human finger's flexion (its share of its flexion range) onto the robot finger's joints
-between the open and closed presets; L_self is the sphere self-collision of the robot.
+keeps thumb–finger distances the human pinches (< 3 cm) at the human's distance; L_self is the
+sphere self-collision of the robot. g_ψ(Xᴴ), which also starts the solve, is one of two maps
+(`RetargetConfig.joint_map`):
 
-GeoRT's coverage and local-flatness losses regularise a learned map over a whole motion
-dataset; a per-sample solver has no such map, and the g_ψ prior plays their part here.
+- "flexion" (the default): each human finger's flexion (its share of its flexion range) placed
+  on the robot finger's joints between the hand's open and closed presets; sdx's hand-written map.
+- "geort": GeoRT's learned map from the human fingertips to the robot's finger joints, trained
+  per hand with its direction, coverage, flatness, pinch and self-collision losses
+  (`sdx.generation.geort`), the map SynManDex defines. It is not the default yet: on the quick
+  XHand bench it closes and lifts no more often, and it retargets the human thumb as it is
+  (a human pre-grasp's thumb, barely opposed, lands near XHand's flat thumb where the open
+  preset opposes it); docs/methods.md has the figures.
+
 The result is deliberately incomplete: an open seed near the object that grounding completes.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import torch
 
 from sdx.errors import UserError
 from sdx.generation import terms
+from sdx.generation.geort import GeoRTConfig, geort_joints
 from sdx.generation.seeds import Seeds
 from sdx.hands.config import HUMAN_FINGERS, KEYPOINT_NAMES
 from sdx.transforms import homogeneous, matrix_from_6d, matrix_to_6d
@@ -47,6 +55,14 @@ class RetargetConfig:
     w_prior: float = 0.01
     """λ_ψ on ‖θ − g_ψ(Xᴴ)‖² (rad²)."""
     w_self: float = 10.0
+    joint_map: str = "flexion"
+    """g_ψ: "flexion" (sdx's map between the open and closed presets) or "geort" (GeoRT's learned
+    map, `sdx.generation.geort`)."""
+    geort: GeoRTConfig = field(default_factory=GeoRTConfig)
+    """Training settings of the "geort" map (trained once per hand and cached)."""
+
+
+JOINT_MAPS = ("flexion", "geort")
 
 
 def hand_scale(hand, human) -> float:
@@ -164,8 +180,17 @@ def retarget(
         else None
     )
 
-    z_prior = joint_prior(hand, None if human_angles is None else human_angles.to(dtype), human)
-    z_prior = z_prior.expand(kp_h.shape[0], -1)
+    if config.joint_map == "geort":
+        wrist_h = human_wrist.to(torch.float64)
+        local = (human_keypoints.to(torch.float64) - wrist_h[:, None, :3, 3]) @ wrist_h[:, :3, :3]
+        z_prior = geort_joints(hand, local, config.geort)
+    elif config.joint_map == "flexion":
+        angles = None if human_angles is None else human_angles.to(dtype)
+        z_prior = joint_prior(hand, angles, human).expand(kp_h.shape[0], -1)
+    else:
+        raise UserError(
+            f"retargeting joint_map {config.joint_map!r} is not one of {', '.join(JOINT_MAPS)}."
+        )
     wrist0 = _initial_wrist(hand, human_keypoints, human_wrist.to(dtype), human)
     t = wrist0[:, :3, 3].clone().requires_grad_(True)
     r = matrix_to_6d(wrist0[:, :3, :3]).clone().requires_grad_(True)

@@ -71,7 +71,7 @@ dependencies = ["sdx"]
 packages = ["{package}"]
 
 [tool.setuptools.package-data]
-{package} = ["*.yaml", "*.urdf", "meshes/**/*"]
+{package} = ["*.yaml", "*.urdf", "meshes/**/*", "retarget/*.sdx"]
 """
 
 INIT = '''"""{name} hand for sdx."""

@@ -1,8 +1,11 @@
 name: ablation
 title: "Ablation on {hand}"
 stages: [human_likeness]
-methods: [synmandex, optimization_only, retarget_only]
-labels: {synmandex: SynManDex full, optimization_only: Optimization-only, retarget_only: Retarget-only}
+methods: [synmandex, synmandex_geort, optimization_only, retarget_only]
+# GeoRT's learned retargeting map in place of sdx's flexion map (docs/methods.md, "Retargeting").
+variants:
+  synmandex_geort: {base: synmandex, seeder_config: {joint_map: geort}}
+labels: {synmandex: SynManDex full, synmandex_geort: "SynManDex, GeoRT map", optimization_only: Optimization-only, retarget_only: Retarget-only}
 columns:
   - {key: penetration_mm, header: Pen. mm, stat: mean, format: "{:.2f}"}
   - {key: contact_success, header: Contact, stat: rate}
