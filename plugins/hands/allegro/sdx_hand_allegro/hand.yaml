@@ -68,3 +68,38 @@ dexgraspbench:
   root_from_palm: {xyz: [0, 0, 0], quat: [0, 1, 0, 1]}
   joints: [joint_0.0, joint_1.0, joint_2.0, joint_3.0, joint_4.0, joint_5.0, joint_6.0, joint_7.0,
            joint_8.0, joint_9.0, joint_10.0, joint_11.0, joint_12.0, joint_13.0, joint_14.0, joint_15.0]
+
+# Grasp types for template generators (docs/hand-yaml.md "templates"): Dexonomy's own 7
+# annotations (JYChen18/Dexonomy @ d561ff9, assets/hand/allegro/raw_anno/N_Name.yaml, numbered types), the
+# qpos read in its MJCF joint order and signs (the `dexgraspbench` layout above; coupled joints
+# take their actuated value), each body it annotates a contact on listed under its body group
+# (body_group.yaml). Values outside this URDF's ranges are clamped when the template loads.
+templates:
+  large_diameter:
+    description: "Dexonomy type 1 (Large Diameter), raw_anno/1_Large_Diameter.yaml"
+    joints: {joint_0.0: 0.0, joint_1.0: 0.82, joint_2.0: 0.9, joint_3.0: 0.84, joint_4.0: 0.0, joint_5.0: 0.85, joint_6.0: 0.91, joint_7.0: 0.82, joint_8.0: 0.0, joint_9.0: 0.78, joint_10.0: 0.9, joint_11.0: 0.79, joint_12.0: 1.13, joint_13.0: 0.88, joint_14.0: 0.78, joint_15.0: 0.75}
+    contacts: {index: [link_1.0, link_3.0_tip], middle: [link_5.0, link_7.0_tip], ring: [link_9.0, link_11.0_tip], thumb: [link_14.0, link_15.0_tip], palm: [base_link]}
+  adducted_thumb:
+    description: "Dexonomy type 4 (Adducted Thumb), raw_anno/4_Adducted_Thumb.yaml"
+    joints: {joint_0.0: -0.01, joint_1.0: 0.77, joint_2.0: 0.64, joint_3.0: 1.12, joint_4.0: 0.0, joint_5.0: 1.0, joint_6.0: 1.03, joint_7.0: 1.03, joint_8.0: 0.0, joint_9.0: 1.47, joint_10.0: 0.89, joint_11.0: 0.87, joint_12.0: 0.42, joint_13.0: 0.57, joint_14.0: 0.86, joint_15.0: 0.32}
+    contacts: {index: [link_1.0, link_3.0_tip], middle: [link_5.0, link_7.0_tip], ring: [link_9.0, link_11.0_tip], thumb: [link_15.0_tip], palm: [base_link]}
+  prismatic_4_finger:
+    description: "Dexonomy type 6 (Prismatic 4 Finger), raw_anno/6_Prismatic_4_Finger.yaml"
+    joints: {joint_0.0: 0.0, joint_1.0: 0.6, joint_2.0: 0.6, joint_3.0: 0.6, joint_4.0: 0.0, joint_5.0: 0.6, joint_6.0: 0.6, joint_7.0: 0.6, joint_8.0: 0.0, joint_9.0: 0.6, joint_10.0: 0.6, joint_11.0: 0.6, joint_12.0: 1.05, joint_13.0: 0.9, joint_14.0: 0.7, joint_15.0: 0.75}
+    contacts: {index: [link_3.0_tip], middle: [link_7.0_tip], ring: [link_11.0_tip], thumb: [link_15.0_tip]}
+  power_disk:
+    description: "Dexonomy type 10 (Power Disk), raw_anno/10_Power_Disk.yaml"
+    joints: {joint_0.0: 0.0, joint_1.0: 0.5, joint_2.0: 1.2, joint_3.0: 1.24, joint_4.0: 0.0, joint_5.0: 0.5, joint_6.0: 1.23, joint_7.0: 1.3, joint_8.0: 0.0, joint_9.0: 0.5, joint_10.0: 1.39, joint_11.0: 1.27, joint_12.0: 0.88, joint_13.0: 0.69, joint_14.0: 0.79, joint_15.0: 1.37}
+    contacts: {index: [link_1.0, link_3.0_tip], middle: [link_5.0, link_7.0_tip], ring: [link_9.0, link_11.0_tip], thumb: [link_15.0_tip], palm: [base_link]}
+  precision_disk:
+    description: "Dexonomy type 12 (Precision Disk), raw_anno/12_Precision_Disk.yaml"
+    joints: {joint_0.0: 0.0, joint_1.0: 0.34, joint_2.0: 0.6, joint_3.0: 0.6, joint_4.0: 0.0, joint_5.0: 0.46, joint_6.0: 0.6, joint_7.0: 0.6, joint_8.0: 0.0, joint_9.0: 0.6, joint_10.0: 0.6, joint_11.0: 0.6, joint_12.0: 0.42, joint_13.0: 0.9, joint_14.0: 0.7, joint_15.0: 0.75}
+    contacts: {index: [link_3.0_tip], middle: [link_7.0_tip], ring: [link_11.0_tip], thumb: [link_15.0_tip]}
+  lateral:
+    description: "Dexonomy type 16 (Lateral), raw_anno/16_Lateral.yaml"
+    joints: {joint_0.0: 0.0, joint_1.0: 1.49, joint_2.0: 1.61, joint_3.0: 1.5, joint_4.0: 0.0, joint_5.0: 1.5, joint_6.0: 1.61, joint_7.0: 1.5, joint_8.0: 0.0, joint_9.0: 1.5, joint_10.0: 1.6, joint_11.0: 1.51, joint_12.0: 0.45, joint_13.0: 0.21, joint_14.0: 0.74, joint_15.0: 0.69}
+    contacts: {index: [link_1.0], thumb: [link_15.0_tip]}
+  extension_type:
+    description: "Dexonomy type 18 (Extension Type), raw_anno/18_Extension_Type.yaml"
+    joints: {joint_0.0: 0.0, joint_1.0: 0.24, joint_2.0: 0.3, joint_3.0: 0.23, joint_4.0: 0.0, joint_5.0: 0.25, joint_6.0: 0.3, joint_7.0: 0.24, joint_8.0: 0.0, joint_9.0: 0.26, joint_10.0: 0.29, joint_11.0: 0.21, joint_12.0: 1.29, joint_13.0: 0.52, joint_14.0: 0.97, joint_15.0: 0.51}
+    contacts: {index: [link_1.0, link_2.0, link_3.0_tip], middle: [link_5.0, link_6.0, link_7.0_tip], ring: [link_9.0, link_10.0, link_11.0_tip], thumb: [link_15.0_tip], palm: [base_link]}
