@@ -104,3 +104,21 @@ def test_shipped_xhand_map_keeps_pinches_and_directions(xhand):
     moving = (d_human.norm(dim=-1) > 1e-3) & (d_robot.norm(dim=-1) > 1e-4)
     cosine = torch.nn.functional.cosine_similarity(d_human[moving], d_robot[moving], dim=-1)
     assert moving.sum() > 1000 and cosine.median() > 0.5
+
+
+def test_key_reads_the_hand_files_not_computed_floats(xhand):
+    """The key of a shipped map must be the same on every machine, so it hashes the hand's files
+    as parsed; it follows what the map depends on and ignores what it does not."""
+    from sdx.hands.config import load_hand_config
+    from sdx.hands.model import Hand
+
+    path = xhand.config.path
+    assert geort.hand_fingerprint(Hand(load_hand_config(path))) == geort.hand_fingerprint(xhand)
+    renamed = Hand(load_hand_config(path, {"description": "another text", "friction": 0.3}))
+    assert geort.hand_fingerprint(renamed) == geort.hand_fingerprint(xhand)
+    keypoints = {
+        k: {"link": link, "xyz": list(xyz)} for k, (link, xyz) in xhand.config.keypoints.items()
+    }
+    keypoints["index_tip"]["xyz"][0] += 0.001
+    moved = Hand(load_hand_config(path, {"keypoints": keypoints}))
+    assert geort.hand_fingerprint(moved) != geort.hand_fingerprint(xhand)

@@ -46,7 +46,8 @@ from sdx.hands.config import HUMAN_FINGERS
 log = logging.getLogger(__name__)
 
 GEORT_VERSION = "1"
-"""Bumped whenever training would give another map for the same hand and config."""
+"""Bumped whenever training would give another map for the same hand and config (a change of
+the training code or of sdx's human hand model)."""
 
 
 @dataclass(frozen=True)
@@ -179,35 +180,24 @@ def hand_frame(hand, human) -> HandFrame:
 
 
 def hand_fingerprint(hand) -> str:
-    """SHA-256 of what g_ψ depends on: joint ranges, presets, keypoint and finger maps, the palm
-    axes, the collision spheres and the fingertips at fixed joint vectors (rounded to 1 µm)."""
-    lower, upper = hand.actuated_lower.double(), hand.actuated_upper.double()
-    fractions = torch.linspace(0, 1, 7, dtype=torch.float64)[:, None]
-    shifts = torch.arange(len(hand.actuated_names), dtype=torch.float64) / max(
-        len(hand.actuated_names), 1
-    )
-    probes = lower + ((fractions + shifts) % 1.0) * (upper - lower)
-    with torch.no_grad():
-        state = hand.forward_kinematics(hand.joints_from_actuated(probes.to(hand.dtype)))
+    """SHA-256 of what g_ψ depends on, from the hand's files as parsed (never from computed
+    floats, so every machine gets the same key): the URDF text, the collision meshes' content
+    keys, and the hand.yaml's palm, axes, coupling, open preset, fingers, keypoints and ignored
+    collision pairs."""
+    cfg = hand.config
     parts = {
-        "names": list(hand.actuated_names),
-        "keypoints": list(hand.keypoint_names),
-        "fingers": {k: list(v) for k, v in hand.config.fingers.items()},
-        "approach": np.asarray(hand.config.approach).tolist(),
-        "fingers_axis": np.asarray(hand.config.fingers_axis).tolist(),
-        "open": hand.preset("open").tolist(),
+        "urdf": hashlib.sha256(cfg.urdf.text.encode()).hexdigest(),
+        "meshes": [p.mesh.key for p in cfg.urdf.primitives if p.mesh is not None],
+        "palm": cfg.palm_link,
+        "approach": np.asarray(cfg.approach).tolist(),
+        "fingers_axis": np.asarray(cfg.fingers_axis).tolist(),
+        "coupling": {k: [c.ratio, c.offset] for k, c in sorted(cfg.coupling.items())},
+        "open": cfg.presets["open"],
+        "fingers": {k: list(v) for k, v in cfg.fingers.items()},
+        "keypoints": {k: [link, list(xyz)] for k, (link, xyz) in cfg.keypoints.items()},
+        "ignore_collisions": [list(pair) for pair in cfg.ignore_collisions],
     }
-    numbers = [
-        lower,
-        upper,
-        state.keypoints.double().flatten(),
-        hand.sphere_radii.double(),
-        state.sphere_centers.double().flatten(),
-    ]
-    digest = hashlib.sha256(json.dumps(parts, sort_keys=True).encode())
-    for array in numbers:
-        digest.update(np.round(array.detach().cpu().numpy() * 1e6).astype(np.int64).tobytes())
-    return digest.hexdigest()
+    return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()
 
 
 def _finger_joints(hand, fingers) -> list[list[int]]:
