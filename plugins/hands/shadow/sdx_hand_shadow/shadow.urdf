@@ -3,7 +3,9 @@
   Shadow Dexterous Hand (right), written for sdx with primitive collision geometry.
   Kinematics, capsule/box sizes, joint ranges, link masses and actuator force ranges are the
   numbers of gymnasium-robotics envs/assets/hand/robot.xml + shared.xml (Apache-2.0; the
-  OpenAI Shadow Hand model). No file of that model is copied; see README.md.
+  OpenAI Shadow Hand model), except three ranges widened to the vendor's (Shadow Robot's E3M5
+  model in MuJoCo Menagerie): J3 of each finger from -0.262, THJ2 +-0.698, THJ1 to 0.262.
+  No file of either model is copied; see README.md.
   Frame of the root link `palm`: origin on the second wrist axis (WRJ1), fingers along +z,
   +x toward thumb and first finger, palm normal -y. The wrist joints are left out: sdx gives
   the palm pose directly (floating wrist).
@@ -68,7 +70,7 @@
     <child link="ffproximal"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="0" upper="1.571" effort="0.9" velocity="2"/>
+    <limit lower="-0.262" upper="1.571" effort="0.9" velocity="2"/>
   </joint>
   <link name="ffmiddle">
     <inertial>
@@ -178,7 +180,7 @@
     <child link="mfproximal"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="0" upper="1.571" effort="0.9" velocity="2"/>
+    <limit lower="-0.262" upper="1.571" effort="0.9" velocity="2"/>
   </joint>
   <link name="mfmiddle">
     <inertial>
@@ -288,7 +290,7 @@
     <child link="rfproximal"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="0" upper="1.571" effort="0.9" velocity="2"/>
+    <limit lower="-0.262" upper="1.571" effort="0.9" velocity="2"/>
   </joint>
   <link name="rfmiddle">
     <inertial>
@@ -418,7 +420,7 @@
     <child link="lfproximal"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="0" upper="1.571" effort="0.9" velocity="2"/>
+    <limit lower="-0.262" upper="1.571" effort="0.9" velocity="2"/>
   </joint>
   <link name="lfmiddle">
     <inertial>
@@ -569,7 +571,7 @@
     <child link="thmiddle"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.524" upper="0.524" effort="0.99" velocity="2"/>
+    <limit lower="-0.698" upper="0.698" effort="0.99" velocity="2"/>
   </joint>
   <link name="thdistal">
     <inertial>
@@ -596,7 +598,7 @@
     <child link="thdistal"/>
     <origin xyz="0 0 0.032" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.571" upper="0" effort="0.81" velocity="2"/>
+    <limit lower="-1.571" upper="0.262" effort="0.81" velocity="2"/>
   </joint>
   <!-- thtip: thumb tip frame (the source's S_thtip site) -->
   <link name="thtip">
