@@ -149,3 +149,22 @@ def test_active_set_nnls_matches_scipy_on_random_and_degenerate_problems():
     # A problem's answer does not depend on its batch neighbours.
     alone = nnls_batched(columns[7:8], targets[7:8], allowed[7:8])
     np.testing.assert_array_equal(alone.x[0], result.x[7])
+
+
+def test_passive_least_squares_survives_parallel_columns():
+    """Two contacts with the same wrench along an axis make R's diagonal exactly 0 (a Shadow
+    Dexonomy candidate crashed the metrics on it): the solve falls back to the minimum-norm
+    least squares instead of raising, and fits the target as well as the columns can."""
+    from sdx.metrics.nnls import _passive_least_squares
+
+    columns = np.zeros((1, 3, 6))
+    columns[0, 0, 0] = columns[0, 1, 0] = 1.0  # the same wrench twice
+    columns[0, 2, 1] = 2.0
+    targets = np.array([[3.0, 1.0, 0.5, 0.0, 0.0, 0.0]])
+    slots = np.array([[0, 1, 2, -1, -1, -1]])
+    z = _passive_least_squares(columns, targets, slots)
+    assert np.isfinite(z).all()
+    fitted = np.einsum("nk,nkd->nd", z[:, :3], columns)
+    np.testing.assert_allclose(fitted[0, :2], [3.0, 1.0], atol=1e-9)
+    np.testing.assert_allclose(z[0, :2], [1.5, 1.5], atol=1e-9)  # minimum norm splits it
+    assert (z[0, 3:] == 0).all()

@@ -53,7 +53,15 @@ def _passive_least_squares(
     system[:, dim:] = np.eye(dim) * ~filled[:, None, :]
     q, r = np.linalg.qr(system)
     rhs = np.einsum("nij,ni->nj", q[:, :dim], targets)
-    return np.linalg.solve(r, rhs[..., None])[..., 0] * filled
+    # A column that enters parallel to a passive one (two contacts with the same wrench) leaves
+    # an exact zero on R's diagonal: those systems take the minimum-norm solution instead.
+    singular = (np.diagonal(r, axis1=1, axis2=2) == 0).any(1)
+    z = np.zeros((n, dim))
+    if (~singular).any():
+        z[~singular] = np.linalg.solve(r[~singular], rhs[~singular][..., None])[..., 0]
+    if singular.any():
+        z[singular] = (np.linalg.pinv(r[singular]) @ rhs[singular][..., None])[..., 0]
+    return z * filled
 
 
 def nnls_batched(
