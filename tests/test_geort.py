@@ -36,9 +36,13 @@ def test_training_is_deterministic_for_a_seed(xhand):
 
 def test_the_map_stays_inside_the_joint_ranges(xhand):
     model, _ = train_geort(xhand, TINY)
-    tips = torch.randn(50, len(model.joints), 3) * 0.5  # far outside any hand
+    tips = torch.randn(50, len(model.joints), 3) * 1e3  # saturates every tanh
     z = model(tips)
     assert (z >= xhand.actuated_lower.float()).all() and (z <= xhand.actuated_upper.float()).all()
+    assert ((z == xhand.actuated_lower.float()) | (z == xhand.actuated_upper.float())).any()
+    free = sorted(set(range(len(xhand.actuated_names))) - {j for js in model.joints for j in js})
+    open_preset = xhand.preset("open").float()
+    assert torch.equal(z[:, free], open_preset[free].expand(len(z), -1))
 
 
 def test_key_follows_the_config_and_the_hand(xhand):
@@ -60,7 +64,13 @@ def test_a_trained_map_is_cached_and_read_back(xhand, tmp_path, monkeypatch):
     assert torch.equal(trained(tips), read(tips))
 
 
-@pytest.mark.parametrize("name", ["xhand", "shadow", "allegro", "leap"])
+def _installed_hands() -> list[str]:
+    from sdx.registry import find_plugins
+
+    return sorted(find_plugins("sdx.hands"))
+
+
+@pytest.mark.parametrize("name", _installed_hands())
 def test_builtin_hands_ship_their_map(name):
     """A built-in hand's trained map is in its plugin (`python -m sdx.generation.geort NAME`
     rewrites it when the hand's kinematics or the config change), so no user trains it."""
@@ -79,10 +89,11 @@ def _human_tips_and_robot_tips(hand, angles):
     return frame, frame.tips(local), robot[:, list(frame.robot_tips)].double()
 
 
-def test_shipped_xhand_map_keeps_pinches_and_directions(xhand):
+def test_shipped_xhand_map_keeps_pinches_and_directions(xhand, monkeypatch):
     """The properties GeoRT trains for, on human poses the map has not seen: pinched human
     fingertips map to robot fingertips far closer than unpinched ones do, and a fingertip that
     moves a little moves the robot fingertip the same way."""
+    monkeypatch.setattr(geort, "train_geort", lambda *a, **k: pytest.fail("no shipped map"))
     human = HumanHand(dtype=torch.float64)
     generator = torch.Generator().manual_seed(123)
     angles = human.lower + torch.rand(

@@ -10,7 +10,9 @@ L276-335):
 - **coverage** L_cov: the robot fingertips the map reaches cover the robot's own fingertip
   workspace (chamfer distance to fingertips at uniformly drawn joints, per finger);
 - **flatness** L_flat: the map is locally flat (second difference over ±2 mm);
-- **pinch** L_pinch: human fingertips closer than 1.5 cm map to robot fingertips that touch;
+- **pinch** L_pinch: human fingertips closer than 1.5 cm map to robot fingertips that touch
+  (sdx tests the 1.5 cm, and takes the perturbation steps of the other losses, on the human
+  fingertips already scaled to the robot's size; GeoRT on the raw human ones);
 - **self-collision** L_self: the robot fingers do not overlap (sdx's sphere self-collision;
   GeoRT's trainer leaves this term at weight 0, "integration pending", L226 and L328).
 
@@ -21,8 +23,8 @@ hand motion (`data/human_alex.npy`). Each parameter's source is in docs/methods.
 
 A trained map is stored per hand, keyed by a fingerprint of the hand's kinematics and the
 training config: read from the hand plugin's folder (`retarget/KEY.sdx`, shipped for the
-built-in hands), else from the user cache (`$SDX_CACHE`), else trained (1-3 minutes on two
-cores) and cached.
+built-in hands), else from the user cache (`$SDX_CACHE`), else trained (90-200 s on an idle
+two-core machine) and cached.
 
     >>> g = geort_map(hand)                       # trained once per hand, then cached
     >>> z = g(robot_frame_tips(hand, human_local_keypoints))   # (n, A) actuated joints
@@ -34,20 +36,22 @@ import hashlib
 import json
 import logging
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
 import torch
 from torch import nn
 
+from sdx.errors import UserError
 from sdx.hands.config import HUMAN_FINGERS
 
 log = logging.getLogger(__name__)
 
 GEORT_VERSION = "1"
-"""Bumped whenever training would give another map for the same hand and config (a change of
-the training code or of sdx's human hand model)."""
+"""Bumped whenever training would give another map for the same hand and config: a change of
+the training code, of sdx's human hand model, or of the hand code it trains through (FK, the
+sphere cover, `terms.self_collision`), none of which the key hashes."""
 
 
 @dataclass(frozen=True)
@@ -61,7 +65,7 @@ class GeoRTConfig:
     batch: int = 256
     """Human poses per step (GeoRT 2048)."""
     lr: float = 1e-3
-    """AdamW learning rate (GeoRT 1e-4 at 4x the batch and 3x the steps, trainer.py L217)."""
+    """AdamW learning rate (GeoRT 1e-4 at 8x the batch and 3.3x the steps, trainer.py L217)."""
     w_direction: float = 1.0
     """λ_dir (unweighted in trainer.py L331)."""
     w_coverage: float = 80.0
@@ -125,8 +129,10 @@ class FingerMaps(nn.Module):
             index = torch.as_tensor(joints)
             unit = net(tips[:, finger])  # in (-1, 1)
             low, high = self.lower[index], self.upper[index]
-            z[:, index] = low + 0.5 * (unit + 1) * (high - low)
-        return z
+            z[:, index] = torch.minimum(
+                torch.maximum(low + 0.5 * (unit + 1) * (high - low), low), high
+            )
+        return z  # clamped: a saturated tanh can land one float step past a bound
 
 
 @dataclass(frozen=True)
@@ -180,10 +186,10 @@ def hand_frame(hand, human) -> HandFrame:
 
 
 def hand_fingerprint(hand) -> str:
-    """SHA-256 of what g_ψ depends on, from the hand's files as parsed (never from computed
-    floats, so every machine gets the same key): the URDF text, the collision meshes' content
-    keys, and the hand.yaml's palm, axes, coupling, open preset, fingers, keypoints and ignored
-    collision pairs."""
+    """SHA-256 of what g_ψ depends on, from the hand's files as parsed (not from FK or other
+    floats computed here, whose rounding differs between machines): the URDF text, the
+    collision meshes' content keys (their hulls, from trimesh), and the hand.yaml's palm, axes,
+    coupling, open preset, fingers, keypoints and ignored collision pairs."""
     cfg = hand.config
     parts = {
         "urdf": hashlib.sha256(cfg.urdf.text.encode()).hexdigest(),
@@ -197,7 +203,7 @@ def hand_fingerprint(hand) -> str:
         "keypoints": {k: [link, list(xyz)] for k, (link, xyz) in cfg.keypoints.items()},
         "ignore_collisions": [list(pair) for pair in cfg.ignore_collisions],
     }
-    return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()
+    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
 
 
 def _finger_joints(hand, fingers) -> list[list[int]]:
@@ -250,15 +256,23 @@ def train_geort(hand, config: GeoRTConfig | None = None) -> tuple[FingerMaps, di
     human = HumanHand(dtype=torch.float64)
     frame = hand_frame(hand, human)
     generator = torch.Generator().manual_seed(config.seed)
-    torch.manual_seed(config.seed)  # the networks' initial weights
     joints = _finger_joints(hand, frame.fingers)
-    model = FingerMaps(
-        joints,
-        hand.actuated_lower.float(),
-        hand.actuated_upper.float(),
-        hand.preset("open").float(),
-        config.hidden,
-    )
+    if not joints:
+        raise UserError(
+            f"hand {hand.name!r} has no fingertip keypoint that an actuated joint moves "
+            f"({hand.config.path}); GeoRT's map needs `keypoints` NAME_tip on moving fingers."
+        )
+    with (
+        torch.random.fork_rng()
+    ):  # the networks' initial weights, without touching the caller's RNG
+        torch.manual_seed(config.seed)
+        model = FingerMaps(
+            joints,
+            hand.actuated_lower.float(),
+            hand.actuated_upper.float(),
+            hand.preset("open").float(),
+            config.hidden,
+        )
     human_tips = human_training_tips(human, frame, config.human_samples, generator)
     workspace = robot_workspace(hand, frame, config.robot_samples, generator)
     optimizer = torch.optim.AdamW(model.parameters(), lr=config.lr)
@@ -289,9 +303,9 @@ def train_geort(hand, config: GeoRTConfig | None = None) -> tuple[FingerMaps, di
         )
         flatness = (plus + minus - 2 * out).square().mean()
         pick = torch.randint(0, len(workspace), (config.coverage_samples,), generator=generator)
-        coverage = sum(
-            _chamfer(out[:, f], workspace[pick, f]) for f in range(len(tip_index))
-        ) or torch.zeros(())
+        coverage = torch.stack(
+            [_chamfer(out[:, f], workspace[pick, f]) for f in range(len(tip_index))]
+        ).sum()
         pinch = torch.zeros(())
         for i, j in pairs:
             mask = ((point[:, i] - point[:, j]).norm(dim=-1) < config.pinch_distance).float()
@@ -355,7 +369,7 @@ _MAPS: dict[str, FingerMaps] = {}
 
 def geort_map(hand, config: GeoRTConfig | None = None) -> FingerMaps:
     """The trained g_ψ of `hand`: from this process, the hand plugin's folder or the user cache,
-    else trained now and cached (logged, 1-3 minutes on two cores)."""
+    else trained now and cached (logged; 90-200 s on an idle two-core machine)."""
     from sdx.objects.cache import entry_path, read_entry, write_entry
 
     config = config or GeoRTConfig()
@@ -387,13 +401,20 @@ def geort_map(hand, config: GeoRTConfig | None = None) -> FingerMaps:
 
 
 def geort_joints(
-    hand, human_local: torch.Tensor, config: GeoRTConfig | None = None
+    hand,
+    human_local: torch.Tensor,
+    config: GeoRTConfig | None = None,
+    human=None,
+    scale: float | None = None,
 ) -> torch.Tensor:
-    """g_ψ(Xᴴ): (n, A) actuated joints for human keypoints (n, 21, 3) in the human hand frame."""
+    """g_ψ(Xᴴ): (n, A) actuated joints for human keypoints (n, 21, 3) in the human hand frame;
+    `scale` overrides the robot-to-human size ratio (as `retarget`'s does)."""
     from sdx.human import HumanHand
 
     model = geort_map(hand, config)
-    frame = hand_frame(hand, HumanHand(dtype=torch.float64))
+    frame = hand_frame(hand, human or HumanHand(dtype=torch.float64))
+    if scale is not None:
+        frame = replace(frame, scale=float(scale))
     with torch.no_grad():
         return model(frame.tips(human_local.double()).float()).to(hand.dtype)
 

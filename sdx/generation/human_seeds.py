@@ -41,6 +41,12 @@ class HumanPriorSeedConfig:
     """Furthest (m) a seed that reaches into the table, approaching downward, is moved back along
     its approach to clear it (`back_off_from_table`); 0: such seeds are redrawn instead."""
 
+    def __post_init__(self):
+        from sdx.generation.retarget import check_joint_map
+
+        if problem := check_joint_map(self.joint_map):
+            raise UserError(problem)
+
 
 def human_prior_seeds(
     hand,

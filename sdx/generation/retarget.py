@@ -65,6 +65,15 @@ class RetargetConfig:
 JOINT_MAPS = ("flexion", "geort")
 
 
+def check_joint_map(name: str) -> str:
+    """ "" for a known retargeting map, else the sentence that says what is wrong."""
+    if name in JOINT_MAPS:
+        return ""
+    return (
+        f"retargeting joint_map {name!r} is not one of {', '.join(JOINT_MAPS)}; use one of those."
+    )
+
+
 def hand_scale(hand, human) -> float:
     """Robot-to-human size ratio: mean wrist-to-fingertip distance at the hands' straight poses,
     over the fingertips both have."""
@@ -183,14 +192,12 @@ def retarget(
     if config.joint_map == "geort":
         wrist_h = human_wrist.to(torch.float64)
         local = (human_keypoints.to(torch.float64) - wrist_h[:, None, :3, 3]) @ wrist_h[:, :3, :3]
-        z_prior = geort_joints(hand, local, config.geort)
+        z_prior = geort_joints(hand, local, config.geort, human, scale)
     elif config.joint_map == "flexion":
         angles = None if human_angles is None else human_angles.to(dtype)
         z_prior = joint_prior(hand, angles, human).expand(kp_h.shape[0], -1)
     else:
-        raise UserError(
-            f"retargeting joint_map {config.joint_map!r} is not one of {', '.join(JOINT_MAPS)}."
-        )
+        raise UserError(check_joint_map(config.joint_map))
     wrist0 = _initial_wrist(hand, human_keypoints, human_wrist.to(dtype), human)
     t = wrist0[:, :3, 3].clone().requires_grad_(True)
     r = matrix_to_6d(wrist0[:, :3, :3]).clone().requires_grad_(True)

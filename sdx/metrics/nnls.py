@@ -8,9 +8,10 @@ is exact: it ends at a point that satisfies the KKT conditions to rounding error
 number of steps. Each step adds the free column with the largest gradient a_k^T r (r = t - Ax)
 to the passive set, solves the unconstrained least squares on the passive columns, and walks
 back toward the last feasible point while that solution has a non-positive entry (Lawson &
-Hanson, "Solving Least Squares Problems", 1974, ch. 23). Since the passive columns stay
-linearly independent they number at most D, so every least squares is a (D + D) x D QR,
-batched. Problems that finish leave the working set; nothing depends on a problem's batch
+Hanson, "Solving Least Squares Problems", 1974, ch. 23). In exact arithmetic the passive
+columns stay linearly independent, so they number at most D and every least squares is a
+(D + D) x D QR, batched; where rounding lets a column parallel to a passive one in (two
+contacts with the same wrench), its system takes the minimum-norm solution. Problems that finish leave the working set; nothing depends on a problem's batch
 neighbours, on threads or on timing, so results are identical run to run.
 """
 
@@ -42,8 +43,9 @@ def _passive_least_squares(
 ) -> np.ndarray:
     """(n, D) least-squares coefficients of the columns named by `slots` (n, D), -1 = empty.
 
-    Empty slots get a zero column above and a unit row below, [A_P; E] z = [t; 0], so every
-    system has full column rank and its empty coefficients come out exactly 0.
+    Empty slots get a zero column above and a unit row below, [A_P; E] z = [t; 0], so its empty
+    coefficients come out exactly 0; a system whose R has an exact 0 on its diagonal (parallel
+    passive columns) is solved by the pseudo-inverse instead.
     """
     n, _, dim = columns.shape
     filled = slots >= 0
