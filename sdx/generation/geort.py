@@ -36,7 +36,7 @@ import hashlib
 import json
 import logging
 import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -44,6 +44,7 @@ import torch
 from torch import nn
 
 from sdx.errors import UserError
+from sdx.generation.components import config_record
 from sdx.hands.config import HUMAN_FINGERS
 
 log = logging.getLogger(__name__)
@@ -90,9 +91,6 @@ class GeoRTConfig:
     human_samples: int = 50_000
     """Human poses trained on (dataset.py L21, `resample_to`)."""
     seed: int = 0
-
-    def record(self) -> dict:
-        return json.loads(json.dumps(asdict(self)))
 
 
 class FingerMaps(nn.Module):
@@ -143,6 +141,8 @@ class HandFrame:
 
     fingers: tuple[str, ...]
     """Human fingers the robot has a moving fingertip keypoint for, in hand order."""
+    joints: tuple[tuple[int, ...], ...]
+    """Per finger, the actuated joints (indices) that move it: what its network outputs."""
     human_tips: tuple[int, ...]
     """Their fingertip indices among the 21 human keypoints."""
     robot_tips: tuple[int, ...]
@@ -160,23 +160,22 @@ class HandFrame:
 
 
 def hand_frame(hand, human) -> HandFrame:
-    from sdx.generation.retarget import TIP_INDEX, finger_joint_map, hand_scale
+    from sdx.generation.retarget import TIP_INDEX, finger_joint_map, hand_scale, palm_axes
 
     joints = finger_joint_map(hand)
     fingers = tuple(
         f for f in HUMAN_FINGERS if f"{f}_tip" in hand.keypoint_names and joints.get(f)
     )  # fingers with a fingertip that some actuated joint moves
     dtype = torch.float64
-    a_h, f_h = human.approach_local.to(dtype), human.fingers_axis_local.to(dtype)
-    a_r = torch.as_tensor(hand.config.approach, dtype=dtype)
-    f_r = torch.as_tensor(hand.config.fingers_axis, dtype=dtype)
-    f_r = torch.nn.functional.normalize(f_r - (f_r @ a_r) * a_r, dim=0)
-    f_h = torch.nn.functional.normalize(f_h - (f_h @ a_h) * a_h, dim=0)
-    robot = torch.stack([a_r, f_r, torch.linalg.cross(a_r, f_r)], dim=1)
-    human_axes = torch.stack([a_h, f_h, torch.linalg.cross(a_h, f_h)], dim=1)
+    robot = palm_axes(
+        torch.as_tensor(hand.config.approach, dtype=dtype),
+        torch.as_tensor(hand.config.fingers_axis, dtype=dtype),
+    )
+    human_axes = palm_axes(human.approach_local.to(dtype), human.fingers_axis_local.to(dtype))
     zero = hand.forward_kinematics(torch.zeros(1, hand.dof, dtype=hand.dtype)).keypoints[0]
     return HandFrame(
         fingers=fingers,
+        joints=tuple(tuple(joints[f]) for f in fingers),
         human_tips=tuple(TIP_INDEX[f] for f in fingers),
         robot_tips=tuple(hand.keypoint_names.index(f"{f}_tip") for f in fingers),
         scale=hand_scale(hand, human),
@@ -206,11 +205,14 @@ def hand_fingerprint(hand) -> str:
     return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
 
 
-def _finger_joints(hand, fingers) -> list[list[int]]:
-    from sdx.generation.retarget import finger_joint_map
-
-    joint_map = finger_joint_map(hand)
-    return [joint_map[f] for f in fingers]
+def _untrained_map(hand, frame: HandFrame, config: GeoRTConfig) -> FingerMaps:
+    return FingerMaps(
+        [list(j) for j in frame.joints],
+        hand.actuated_lower.float(),
+        hand.actuated_upper.float(),
+        hand.preset("open").float(),
+        config.hidden,
+    )
 
 
 def human_training_tips(human, frame: HandFrame, count: int, generator) -> torch.Tensor:
@@ -256,8 +258,7 @@ def train_geort(hand, config: GeoRTConfig | None = None) -> tuple[FingerMaps, di
     human = HumanHand(dtype=torch.float64)
     frame = hand_frame(hand, human)
     generator = torch.Generator().manual_seed(config.seed)
-    joints = _finger_joints(hand, frame.fingers)
-    if not joints:
+    if not frame.joints:
         raise UserError(
             f"hand {hand.name!r} has no fingertip keypoint that an actuated joint moves "
             f"({hand.config.path}); GeoRT's map needs `keypoints` NAME_tip on moving fingers."
@@ -266,18 +267,13 @@ def train_geort(hand, config: GeoRTConfig | None = None) -> tuple[FingerMaps, di
         torch.random.fork_rng()
     ):  # the networks' initial weights, without touching the caller's RNG
         torch.manual_seed(config.seed)
-        model = FingerMaps(
-            joints,
-            hand.actuated_lower.float(),
-            hand.actuated_upper.float(),
-            hand.preset("open").float(),
-            config.hidden,
-        )
+        model = _untrained_map(hand, frame, config)
     human_tips = human_training_tips(human, frame, config.human_samples, generator)
     workspace = robot_workspace(hand, frame, config.robot_samples, generator)
     optimizer = torch.optim.AdamW(model.parameters(), lr=config.lr)
     tip_index = list(frame.robot_tips)
-    pairs = [(i, j) for i in range(len(joints)) for j in range(i + 1, len(joints))]
+    fingers = len(frame.fingers)
+    pairs = [(i, j) for i in range(fingers) for j in range(i + 1, fingers)]
     n = config.batch
     history: list[dict[str, float]] = []
     for step in range(config.steps):
@@ -330,21 +326,27 @@ def train_geort(hand, config: GeoRTConfig | None = None) -> tuple[FingerMaps, di
     return model, history
 
 
-def _to_arrays(model: FingerMaps) -> dict[str, np.ndarray]:
-    return {k: v.detach().cpu().numpy() for k, v in model.state_dict().items()}
+def _trained(hand, config: GeoRTConfig) -> tuple[FingerMaps, dict[str, np.ndarray], dict]:
+    """A newly trained map of `hand`, its stored arrays and the metadata stored with them."""
+    start = time.perf_counter()
+    model, history = train_geort(hand, config)
+    meta = {
+        "hand": hand.name,
+        "config": config_record(config),
+        "version": GEORT_VERSION,
+        "losses": history,
+        "train_seconds": time.perf_counter() - start,
+        "threads": torch.get_num_threads(),
+        "torch": torch.__version__,
+    }
+    arrays = {k: v.detach().cpu().numpy() for k, v in model.state_dict().items()}
+    return model, arrays, meta
 
 
 def _from_arrays(hand, arrays, config: GeoRTConfig) -> FingerMaps:
     from sdx.human import HumanHand
 
-    frame = hand_frame(hand, HumanHand(dtype=torch.float64))
-    model = FingerMaps(
-        _finger_joints(hand, frame.fingers),
-        hand.actuated_lower.float(),
-        hand.actuated_upper.float(),
-        hand.preset("open").float(),
-        config.hidden,
-    )
+    model = _untrained_map(hand, hand_frame(hand, HumanHand(dtype=torch.float64)), config)
     model.load_state_dict({k: torch.from_numpy(np.array(v)) for k, v in arrays.items()})
     model.eval()
     return model
@@ -353,7 +355,7 @@ def _from_arrays(hand, arrays, config: GeoRTConfig) -> FingerMaps:
 def map_key(hand, config: GeoRTConfig) -> str:
     """The key a trained map of `hand` is stored under."""
     text = json.dumps(
-        {"hand": hand_fingerprint(hand), "config": config.record(), "version": GEORT_VERSION},
+        {"hand": hand_fingerprint(hand), "config": config_record(config), "version": GEORT_VERSION},
         sort_keys=True,
     )
     return hashlib.sha256(text.encode()).hexdigest()
@@ -381,17 +383,9 @@ def geort_map(hand, config: GeoRTConfig | None = None) -> FingerMaps:
                 "training the GeoRT retargeting map of hand %r (once; cached under $SDX_CACHE)",
                 hand.name,
             )
-            start = time.perf_counter()
-            model, history = train_geort(hand, config)
-            meta = {
-                "hand": hand.name,
-                "config": config.record(),
-                "version": GEORT_VERSION,
-                "losses": history,
-                "train_seconds": time.perf_counter() - start,
-            }
+            model, arrays, meta = _trained(hand, config)
             try:
-                write_entry(entry_path("geort", key), _to_arrays(model), meta)
+                write_entry(entry_path("geort", key), arrays, meta)
             except OSError:
                 pass  # a read-only cache only costs the training next time
             _MAPS[key] = model
@@ -429,25 +423,14 @@ def ship(names: list[str], config: GeoRTConfig | None = None) -> None:
     for name in names:
         hand = load_hand(name)
         path = shipped_map_path(hand, map_key(hand, config))
-        start = time.perf_counter()
-        model, history = train_geort(hand, config)
-        seconds = time.perf_counter() - start
+        _, arrays, meta = _trained(hand, config)
         for old in path.parent.glob("*.sdx"):
             hit = read_entry(old)
             if hit is not None and hit[1].get("hand") == hand.name and old != path:
                 old.unlink()
-        meta = {
-            "hand": hand.name,
-            "config": config.record(),
-            "version": GEORT_VERSION,
-            "losses": history,
-            "train_seconds": seconds,
-            "threads": torch.get_num_threads(),
-            "torch": torch.__version__,
-        }
-        write_entry(path, _to_arrays(model), meta)
-        last = {k: round(v, 5) for k, v in history[-1].items()}
-        print(f"{hand.name}: {seconds:.0f} s, last losses {last} -> {path}")
+        write_entry(path, arrays, meta)
+        last = {k: round(v, 5) for k, v in meta["losses"][-1].items()}
+        print(f"{hand.name}: {meta['train_seconds']:.0f} s, last losses {last} -> {path}")
 
 
 if __name__ == "__main__":

@@ -123,15 +123,21 @@ def joint_prior(hand, human_angles: torch.Tensor | None, human) -> torch.Tensor:
     return z
 
 
+def palm_axes(approach: torch.Tensor, fingers: torch.Tensor) -> torch.Tensor:
+    """(3, 3) columns: the approach, the fingers axis made orthogonal to it, their cross product."""
+    fingers = torch.nn.functional.normalize(fingers - (fingers @ approach) * approach, dim=0)
+    return torch.stack([approach, fingers, torch.linalg.cross(approach, fingers)], dim=1)
+
+
 def _initial_wrist(hand, human_kp: torch.Tensor, human_wrist: torch.Tensor, human) -> torch.Tensor:
     """Robot palm poses aligning its approach / fingers axes with the human's, wrists coincident."""
     dtype = hand.dtype
     a_h, f_h = human.approach(human_wrist).to(dtype), human.fingers_axis(human_wrist).to(dtype)
     world = torch.stack([a_h, f_h, torch.linalg.cross(a_h, f_h)], dim=2)
-    a_r = torch.as_tensor(hand.config.approach, dtype=dtype)
-    f_r = torch.as_tensor(hand.config.fingers_axis, dtype=dtype)
-    f_r = torch.nn.functional.normalize(f_r - (f_r @ a_r) * a_r, dim=0)
-    local = torch.stack([a_r, f_r, torch.linalg.cross(a_r, f_r)], dim=1)
+    local = palm_axes(
+        torch.as_tensor(hand.config.approach, dtype=dtype),
+        torch.as_tensor(hand.config.fingers_axis, dtype=dtype),
+    )
     rotation = world @ local.T
     robot0 = hand.forward_kinematics(torch.zeros(1, hand.dof, dtype=dtype)).keypoints[0]
     wrist_local = robot0[hand.keypoint_names.index("wrist")]
